@@ -16,6 +16,7 @@ from jointride import checks
 from jointride.checks import RANGES, as_elevation, check_spacing, csv_cell, csv_frame, csv_json
 from jointride.errors import InputError
 from jointride.profiles import faults, jerk, segments
+from jointride.profiles.faults import _common  # noqa: F401  (faults._common below)
 from jointride.standards import e1926
 
 DX = 0.25
@@ -155,7 +156,7 @@ def test_fault_survey_refuses_booleans_and_honours_a_mask():
     with pytest.raises(InputError, match="booleans"):
         faults.fault_survey(np.zeros(4000, dtype=bool), DX)
     m, _, _ = masked_profile()
-    assert np.isnan(faults._as_elevation(m)[100])
+    assert np.isnan(faults._common._as_elevation(m)[100])
 
 
 # ------------------------------------------------------------------ ranges

@@ -285,7 +285,7 @@ def test_gls_exact_for_lines_plus_step_off_grid():
     y = np.where(x < xj, 0.002 * (x - xj), -1e-3 - 0.003 * (x - xj))
     rough = synthetic_jointed_profile(10.0, dx, faults=[0.0], target_iri=2.0, rng=2).elevation
     assert noise_model(rough, dx)[0] > 0
-    from jointride.profiles.faults import _gls_fault_weights
+    from jointride.profiles.faults.measure import _gls_fault_weights
 
     s = x - xj
     use = (np.abs(s) >= 0.02) & (np.abs(s) <= 0.3)
@@ -353,7 +353,7 @@ def test_exclusion_zero_detector_and_measurement_agree(estimator):
     # With exclusion = 0 the sample at the joint must be on the same slab in the detector's
     # filter and in measure_faults: the detector output at sample i equals the measured fault
     # for a joint at i * dx (independent code paths: an FIR correlation and a per-joint fit).
-    from jointride.profiles.faults import _filter, _grid_filters, _step_filter
+    from jointride.profiles.faults.measure import _filter, _grid_filters, _step_filter
 
     dx = 0.025
     rough = synthetic_jointed_profile(60.0, dx, faults=[2e-3], target_iri=2.0, rng=8).elevation
@@ -383,7 +383,7 @@ def test_exclusion_zero_detector_and_measurement_agree(estimator):
 def test_banded_gls_weights_equal_dense_gls(q, sn2):
     # independent computation: the dense GLS of two lines under the covariance
     # q min(|s_i|, |s_j|) (same side) + sn2 I, solved with numpy on a small window
-    from jointride.profiles.faults import _gls_fault_weights
+    from jointride.profiles.faults.measure import _gls_fault_weights
 
     rng = np.random.default_rng(3)
     s = np.sort(np.concatenate([-rng.uniform(0.02, 0.3, 9), rng.uniform(0.02, 0.3, 11)]))
@@ -405,7 +405,8 @@ def test_banded_gls_weights_equal_dense_gls(q, sn2):
 _DEGENERATE = r"""
 import numpy as np
 from jointride.errors import InputError
-from jointride.profiles.faults import _gls_fault_weights, fault_survey, measure_faults, noise_model
+from jointride.profiles.faults.measure import _gls_fault_weights
+from jointride.profiles.faults import fault_survey, measure_faults, noise_model
 from jointride.profiles.synthetic import synthetic_jointed_profile
 
 def check(label, fn):
@@ -598,7 +599,7 @@ def test_gls_weights_are_exact_for_two_lines(n_app, n_lea, dx, log_q, log_sn2, z
     # Whatever the noise levels and the spacing, the weights are finite and reproduce two lines
     # plus a step exactly: on each side they sum to +-1 and are orthogonal to the offsets (the
     # unbiasedness constraints X^T w = e_approach - e_leave of any linear intercept estimator).
-    from jointride.profiles.faults import _gls_fault_weights
+    from jointride.profiles.faults.measure import _gls_fault_weights
 
     s = np.concatenate([-np.arange(1, n_app + 1)[::-1], np.arange(0, n_lea)]) * dx
     lea = s >= 0
@@ -751,7 +752,7 @@ def test_pulse_autocorrelation_equals_the_dense_train(seed):
     ``sum_t T[t] T[t + lag]`` directly; pulses near both ends exercise the reflections."""
     from scipy.ndimage import gaussian_filter1d
 
-    from jointride.profiles.faults import _pulse_autocorrelation
+    from jointride.profiles.faults.layout import _pulse_autocorrelation
 
     rng = np.random.default_rng(seed)
     n = int(rng.integers(800, 4000))
@@ -776,7 +777,8 @@ def test_measure_vectorised_equals_each_joints_own_fit():
     positions; near NaNs and the ends) equal the per-joint definition: the GLS weights of
     each joint's own offsets (side_masks, _gls_fault_weights, a banded Cholesky solve)
     applied to its samples, without the transition search."""
-    from jointride.profiles.faults import _gls_fault_weights, side_masks
+    from jointride.profiles.faults import side_masks
+    from jointride.profiles.faults.measure import _gls_fault_weights
 
     dx = 0.025
     rng = np.random.default_rng(5)
@@ -823,7 +825,7 @@ def test_row_wise_side_weights_and_variance_equal_the_dense_gls():
     """The row-wise tridiagonal weights and variances of the measurement against the dense
     definitions: C = q min(t_i, t_j) + sn2 I, the GLS intercept e0 (X' C^-1 X)^-1 X' C^-1
     with X = [1, t], and w' C w."""
-    from jointride.profiles.faults import _side_variance_rows, _side_weights_rows
+    from jointride.profiles.faults.measure import _side_variance_rows, _side_weights_rows
 
     rng = np.random.default_rng(9)
     for q, sn2 in ((0.0, 1.0), (2e-7, 1e-9), (1e-5, 1e-10)):

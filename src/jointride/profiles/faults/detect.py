@@ -1,0 +1,425 @@
+"""Joint detection: candidates, the jointed-or-not verdict, the grid filter and the search of
+predicted windows (:func:`find_joints`, :func:`detect_joints`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ...errors import InputError
+from ...standards.e1926 import check_spacing
+from ._common import (
+    _BLOCK,
+    DEFAULT_ASSIST_THRESHOLD,
+    DEFAULT_EXCLUSION,
+    DEFAULT_MIN_SPACING,
+    DEFAULT_SLAB_TOLERANCE,
+    DEFAULT_THRESHOLD,
+    DEFAULT_WINDOW,
+    _as_elevation,
+    _positive,
+)
+from .layout import (
+    ASSIST_FALSE_RATE,
+    MIN_PERIODIC_FRACTION,
+    MIN_PERIODIC_GAPS,
+    MIN_PERIODICITY_Z,
+    THRESHOLD_LEVELS,
+    WALK_MISSES,
+    JointEvidence,
+    _fits_anchors,
+    _grid_residual,
+    _on_grid,
+    _spacing_tolerance,
+    estimate_slab_length,
+    periodicity,
+)
+from .measure import DEFAULT_ESTIMATOR
+from .signals import _local_maxima, _refine_positions, detection_signals
+
+
+def _n_candidates(n: int) -> str:
+    return "1 strong candidate is" if n == 1 else f"the {n} strong candidates are"
+
+
+@dataclass
+class JointDetection:
+    """Joints found in a profile, the slab length used and the evidence (:func:`find_joints`)."""
+
+    positions: NDArray
+    """Joint positions from the first sample, ascending. [m]"""
+    slab_length: float | None
+    """Slab length used (given or estimated; None when none was found). [m]"""
+    evidence: JointEvidence
+    """Whether the profile is jointed, and why."""
+    noise: tuple[float, float] | None = None
+    """``(q, sn2)`` of :func:`noise_model` when the GLS detector computed it [m^2/m, m^2]."""
+
+
+def find_joints(
+    elevation: ArrayLike,
+    spacing: float,
+    *,
+    slab_length: float | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+    assist_threshold: float = DEFAULT_ASSIST_THRESHOLD,
+    exclusion: float = DEFAULT_EXCLUSION,
+    window: float = DEFAULT_WINDOW,
+    min_spacing: float = DEFAULT_MIN_SPACING,
+    slab_tolerance: float = DEFAULT_SLAB_TOLERANCE,
+    use_periodicity: bool = True,
+    assume_jointed: bool = False,
+    estimator: str = DEFAULT_ESTIMATOR,
+) -> JointDetection:
+    """Decide whether a profile is a jointed pavement, and find its joints.
+
+    1. Local maxima of the detector score ``S`` (:func:`detection_signals`,
+       normalised by robust local statistics) at least ``min_spacing`` apart;
+       those with ``sqrt(S) >= level * threshold`` are the strong candidates,
+       the level (``THRESHOLD_LEVELS``, 1 to 3) chosen where they are the most
+       periodic (largest z in step 3): heavy-tailed roughness puts many
+       candidates just above the threshold, while joints stand above it.
+    2. Slab length: the given one, or :func:`estimate_slab_length` of the
+       strong candidates.
+    3. Jointed or not (:func:`periodicity`): a jointed pavement puts its
+       strong candidates at multiples of the slab length; the fraction of
+       consecutive gaps that fit must be at least ``MIN_PERIODIC_FRACTION``,
+       exceed the fraction expected for aperiodic candidates of the same
+       density with a binomial z of at least ``MIN_PERIODICITY_Z``, over at
+       least ``MIN_PERIODIC_GAPS`` gaps.  Otherwise no joints are listed
+       (asphalt, continuously reinforced concrete, or too little evidence)
+       and the evidence says why.
+    4. On a jointed profile only strong candidates on the grid (another strong
+       candidate 1-3 slab lengths away) are joints; isolated events are not.
+       Missed joints are then sought inside the windows the slab length
+       predicts (``_assist``) with a threshold at least ``assist_threshold``
+       and high enough that the profile's own off-grid local maxima would
+       give fewer than ``ASSIST_FALSE_RATE`` false joints per window.
+    5. Each joint is placed on its groove (dip) or at the centre of its step.
+
+    With ``slab_length`` given, detection is constrained to that grid (no
+    other length is tried); ``assume_jointed=True`` skips step 3 (and keeps
+    the off-grid strong candidates, the behaviour before the verdict existed).
+
+    Parameters
+    ----------
+    elevation : array_like, shape (n,)
+        Profile elevations at equal intervals; NaN marks a dropout. [m]
+    spacing : float
+        Sample interval. [m]
+    slab_length : float, optional
+        Nominal slab (joint) spacing. [m]
+    threshold, assist_threshold : float
+        ``sqrt(S)`` on its own evidence and inside a predicted window. [-]
+    exclusion, window : float
+        Geometry of the step detector (as :func:`measure_faults`). [m]
+    min_spacing : float
+        Minimum distance between two joints. [m]
+    slab_tolerance : float
+        Largest half-width of a predicted window, as a fraction of the slab
+        length. [-]
+    use_periodicity : bool
+        Use the slab length to look for missed joints.
+    assume_jointed : bool
+        List joints without deciding whether the profile is jointed.
+    estimator : {"gls", "lines"}
+        Step detector (see :func:`detection_signals`).
+
+    Returns
+    -------
+    JointDetection
+    """
+    y = _as_elevation(elevation)
+    dx = check_spacing(spacing)
+    t_hi = _positive(threshold, "threshold", "")
+    t_lo = _positive(assist_threshold, "assist_threshold", "")
+    if t_lo > t_hi:
+        raise InputError(
+            f"assist_threshold={assist_threshold!r}: expected a value <= threshold={threshold!r}"
+        )
+    min_sp = _positive(min_spacing, "min_spacing")
+    tol_frac = _positive(slab_tolerance, "slab_tolerance", "(fraction of the slab length)")
+    if tol_frac >= 0.5:
+        raise InputError(f"slab_tolerance={slab_tolerance!r}: expected a fraction < 0.5")
+    given = slab_length is not None
+    if slab_length is not None:
+        slab_length = _positive(slab_length, "slab_length")
+        if slab_length < min_sp:
+            raise InputError(
+                f"slab_length={slab_length!r}: expected at least min_spacing={min_sp} m"
+            )
+    sig = detection_signals(y, dx, exclusion=exclusion, window=window, estimator=estimator)
+    span = max((len(y) - 1) * dx, dx)
+    peaks = _local_maxima(sig.score, t_lo**2, int(round(min_sp / dx)))
+    strong = peaks[sig.score[peaks] >= t_hi**2]
+    xs = strong * dx
+    # percentiles of |z_step| over its finite values, in place (z_step is not used again):
+    # NaN moved past the finite values by a partition, then the finite part's percentiles
+    az = sig.z_step
+    np.abs(az, out=az)
+    n_fin = len(az)
+    for a in range(0, len(az), _BLOCK):
+        blk = az[a : a + _BLOCK]
+        nan_blk = np.isnan(blk)
+        n_fin -= int(np.count_nonzero(nan_blk))
+        blk[nan_blk] = np.inf
+    if 0 < n_fin < len(az):
+        az.partition(n_fin)
+    p99, p999 = ((float(v) for v in np.percentile(az[:n_fin], [99, 99.9],
+                                                   overwrite_input=True))
+                 if n_fin else (float("nan"), float("nan")))
+    del az
+    nan = float("nan")
+
+    def test_level(cands: NDArray) -> tuple[float | None, float, float, float, float]:
+        xc = cands * dx
+        lc = slab_length
+        if lc is None:
+            lc = estimate_slab_length(xc, min_fit_fraction=0.2)
+            if lc is not None and lc < min_sp:
+                lc = None
+        if lc is None:
+            return None, nan, nan, nan, nan
+        tc = _spacing_tolerance(xc, lc, tol_frac, dx)
+        fc, f0c, zc = periodicity(xc, lc, tc, span)
+        return lc, tc, fc, f0c, zc
+
+    # the profile's own tails decide which candidates are strong: the level (threshold times
+    # LEVELS) whose candidates are the most periodic; heavy-tailed roughness puts many
+    # candidates just above the threshold, the joints' steps stand above it
+    length, tol, frac, frac0, z = test_level(strong)
+    t_strong = t_hi
+    if not assume_jointed:
+        for factor in THRESHOLD_LEVELS[1:]:
+            cands = peaks[sig.score[peaks] >= (factor * t_hi) ** 2]
+            if cands.size < MIN_PERIODIC_GAPS + 1:
+                break
+            res = test_level(cands)
+            if res[0] is not None and np.isfinite(res[4]) and (not np.isfinite(z) or res[4] > z):
+                strong = cands
+                t_strong = factor * t_hi
+                length, tol, frac, frac0, z = res
+    xs = strong * dx
+    on = np.ones(strong.size, dtype=bool)
+    if length is not None:
+        on = _on_grid(xs, length, tol)
+    n_gaps = max(strong.size - 1, 0)
+    if assume_jointed:
+        jointed, reason = True, "assumed jointed (assume_jointed=True)"
+        on = np.ones(strong.size, dtype=bool)
+    elif strong.size == 0:
+        jointed, reason = False, "no joints found: no step or groove stands out of the roughness"
+    elif length is None:
+        jointed = False
+        reason = (f"no joints found: {_n_candidates(strong.size)} not periodic "
+                  "(no slab length fits)")
+    elif n_gaps < MIN_PERIODIC_GAPS:
+        jointed = False
+        reason = (f"no joints found: {_n_candidates(strong.size)} too few to show a "
+                  f"slab length (at least {MIN_PERIODIC_GAPS + 1} needed)")
+    elif frac < MIN_PERIODIC_FRACTION or z < MIN_PERIODICITY_Z:
+        jointed = False
+        reason = (f"no joints found: {100 * frac:.0f} % of the gaps between strong candidates "
+                  f"fit a slab length of {length:.2f} m, against {100 * frac0:.0f} % by chance "
+                  f"(z = {z:.1f}; jointed needs >= {100 * MIN_PERIODIC_FRACTION:.0f} % and "
+                  f"z >= {MIN_PERIODICITY_Z:g})")
+    else:
+        jointed = True
+        reason = (f"jointed: {100 * frac:.0f} % of the gaps between strong candidates fit a slab "
+                  f"length of {length:.2f} m, against {100 * frac0:.0f} % by chance "
+                  f"(z = {z:.1f})")
+    sc = np.sqrt(sig.score[strong])
+    on_p50 = float(np.median(sc[on])) if on.any() else nan
+    off_p50 = float(np.median(sc[~on])) if (~on).any() else nan
+    t_eff = t_lo
+    accepted: set[int] = set()
+    if jointed:
+        accepted = set(int(i) for i in strong[on])
+        if not assume_jointed and t_strong > t_hi:
+            # candidates between the threshold and the verdict's level join when they fit the
+            # grid of the on-grid strong ones (anchored to them, not to each other)
+            rest = peaks[(sig.score[peaks] >= t_hi**2) & (sig.score[peaks] < t_strong**2)]
+            if length is not None:
+                fit = _fits_anchors(rest * dx, strong[on] * dx, length, tol)
+                accepted |= set(int(i) for i in rest[fit])
+    if jointed and use_periodicity and length is not None and peaks.size and t_lo < t_hi:
+        acc = np.array(sorted(accepted), dtype=int)
+        # the profile's own rate of off-grid local maxima above each level sets the threshold
+        resid = _grid_residual(peaks * dx, acc * dx, length)
+        off = resid > 2 * tol
+        n_pred = max(int(round(span / length)), 1)
+        off_len = max(span - n_pred * 4 * tol, 0.1 * span)
+        speaks = np.sort(np.sqrt(sig.score[peaks[off]]))[::-1]
+        # smallest level s >= t_lo with rate(s) * 2 tol <= ASSIST_FALSE_RATE
+        n_allowed = int(np.floor(ASSIST_FALSE_RATE * off_len / (2 * tol)))
+        if speaks.size > n_allowed:
+            t_eff = float(min(max(t_lo, speaks[n_allowed]), t_hi))
+        if t_eff < t_hi:
+            cand = peaks[sig.score[peaks] >= t_eff**2]
+            accepted = _assist(sig.score, cand, accepted, dx, length, tol, len(y))
+    idx = np.array(sorted(accepted), dtype=int)
+    e_used = float(exclusion)
+    pos = _refine_positions(y, dx, idx, sig, e_used)
+    evidence = JointEvidence(
+        jointed=jointed,
+        reason=reason,
+        n_candidates=int(strong.size),
+        candidates_per_km=1000.0 * strong.size / span,
+        slab_length=length,
+        slab_length_given=given,
+        periodicity_fraction=frac,
+        periodicity_null_fraction=frac0,
+        periodicity_z=z,
+        tolerance=tol,
+        n_on_grid=int(on.sum()),
+        n_off_grid=int((~on).sum()),
+        z_step_p99=p99,
+        z_step_p999=p999,
+        score_on_grid_p50=on_p50,
+        score_off_grid_p50=off_p50,
+        assist_threshold=t_eff,
+        strong_threshold=t_strong,
+    )
+    return JointDetection(pos, length if jointed else (length if given else None), evidence,
+                          sig.noise)
+
+
+def detect_joints(
+    elevation: ArrayLike,
+    spacing: float,
+    *,
+    slab_length: float | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+    assist_threshold: float = DEFAULT_ASSIST_THRESHOLD,
+    exclusion: float = DEFAULT_EXCLUSION,
+    window: float = DEFAULT_WINDOW,
+    min_spacing: float = DEFAULT_MIN_SPACING,
+    slab_tolerance: float = DEFAULT_SLAB_TOLERANCE,
+    use_periodicity: bool = True,
+    assume_jointed: bool = False,
+    estimator: str = DEFAULT_ESTIMATOR,
+    return_slab_length: bool = False,
+) -> NDArray | tuple[NDArray, float | None]:
+    """Positions of transverse joints in a profile. [m]
+
+    :func:`find_joints` without its evidence: an empty array when the profile
+    is not found to be a jointed pavement.
+
+    Parameters
+    ----------
+    elevation : array_like, shape (n,)
+        Profile elevations at equal intervals; NaN marks a dropout. [m]
+    spacing : float
+        Sample interval. [m]
+    slab_length : float, optional
+        Nominal slab (joint) spacing; estimated from the strong detections
+        when not given (:func:`estimate_slab_length`). [m]
+    threshold : float
+        ``sqrt(S)`` a joint needs on its own evidence, in robust standard
+        deviations of the detectors. [-]
+    assist_threshold : float
+        ``sqrt(S)`` a joint needs inside a window predicted by the slab
+        length. Set equal to ``threshold`` to switch the assistance off. [-]
+    exclusion, window : float
+        Geometry of the two-line step detector (as :func:`measure_faults`). [m]
+    min_spacing : float
+        Minimum distance between two joints. [m]
+    slab_tolerance : float
+        Half-width of a predicted window as a fraction of the slab length
+        (at least 0.15 m). [-]
+    use_periodicity : bool
+        Use the slab length to look for missed joints.
+    assume_jointed : bool
+        Skip the jointed-or-not verdict (see :func:`find_joints`).
+    estimator : {"gls", "lines"}
+        Step detector: generalised least squares under the profile's own
+        roughness/noise model (:func:`noise_model`), or the plain two-line fit.
+    return_slab_length : bool
+        Also return the slab length used (given, estimated, or None).
+
+    Returns
+    -------
+    ndarray
+        Joint positions from the first sample, ascending. [m]
+    """
+    det = find_joints(
+        elevation,
+        spacing,
+        slab_length=slab_length,
+        threshold=threshold,
+        assist_threshold=assist_threshold,
+        exclusion=exclusion,
+        window=window,
+        min_spacing=min_spacing,
+        slab_tolerance=slab_tolerance,
+        use_periodicity=use_periodicity,
+        assume_jointed=assume_jointed,
+        estimator=estimator,
+    )
+    if return_slab_length:
+        return det.positions, det.slab_length
+    return det.positions
+
+
+def _assist(
+    score: NDArray,
+    peaks: NDArray,
+    accepted: set[int],
+    dx: float,
+    length: float,
+    tol: float,
+    n: int,
+) -> set[int]:
+    """Add the best weak peak inside each window (half-width ``tol``) the slab length predicts."""
+    xp = peaks * dx
+    acc = set(accepted)
+
+    def best_in(lo: float, hi: float) -> int | None:
+        sel = (xp >= lo) & (xp <= hi)
+        if not sel.any():
+            return None
+        cand = peaks[sel]
+        cand = cand[[int(c) not in acc for c in cand]]
+        if cand.size == 0:
+            return None
+        return int(cand[np.argmax(score[cand])])
+
+    if not acc:
+        return acc
+    for _ in range(3):
+        pts = sorted(acc)
+        added = False
+        # interior gaps holding one or more missed joints
+        for a, b in zip(pts[:-1], pts[1:], strict=True):
+            gap = (b - a) * dx
+            k = int(np.round(gap / length))
+            if k < 2:
+                continue
+            for j in range(1, k):
+                pred = a * dx + j * gap / k
+                c = best_in(pred - tol, pred + tol)
+                if c is not None:
+                    acc.add(c)
+                    added = True
+        # walk outwards from the first and last joints
+        for start, direction in ((min(acc), -1), (max(acc), +1)):
+            pred = start * dx
+            misses = 0
+            while misses < WALK_MISSES:
+                pred = pred + direction * length
+                if pred < -tol or pred > (n - 1) * dx + tol:
+                    break
+                half = tol * np.sqrt(1 + misses)  # the spread of 1 + misses slab lengths
+                c = best_in(pred - half, pred + half)
+                if c is None:
+                    misses += 1
+                    continue
+                acc.add(c)
+                added = True
+                pred = c * dx
+                misses = 0
+        if not added:
+            break
+    return acc
