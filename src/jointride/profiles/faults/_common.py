@@ -23,7 +23,7 @@ DEFAULT_MIN_SPACING = 1.0
 #: Default tolerance on the slab length when predicting missed joints (fraction of L). [-]
 DEFAULT_SLAB_TOLERANCE = 0.12
 #: Range searched when estimating the slab length. [m]
-SLAB_LENGTH_RANGE = (2.0, 12.0)
+SLAB_LENGTH_RANGE = (2.0, 25.0)
 #: Minimum samples per side for a line fit. [-]
 MIN_SIDE_SAMPLES = 3
 #: Floor on the detectors' robust standard deviations (profiler resolution). [m]

@@ -4,6 +4,7 @@ predicted windows (:func:`find_joints`, :func:`detect_joints`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,7 +38,17 @@ from .layout import (
     periodicity,
 )
 from .measure import DEFAULT_ESTIMATOR
-from .signals import _local_maxima, _refine_positions, detection_signals
+from .pattern import (
+    PERIOD_RANGE,
+    Pattern,
+    as_pattern,
+    assign_phases,
+    fill_layout,
+    pattern_from_anchors,
+    pattern_periodicity,
+    snap_predicted,
+)
+from .signals import DetectionSignals, _local_maxima, _refine_positions, detection_signals
 
 
 def _n_candidates(n: int) -> str:
@@ -56,6 +67,10 @@ class JointDetection:
     """Whether the profile is jointed, and why."""
     noise: tuple[float, float] | None = None
     """``(q, sn2)`` of :func:`noise_model` when the GLS detector computed it [m^2/m, m^2]."""
+    origin: list[str] | None = None
+    """How each joint was found: ``"detected"`` (its step or groove stands out), ``"predicted"``
+    (where the layout puts a joint whose step is too small to detect), ``"crack"`` (a faulted
+    transverse crack between the joints of a jointed layout)."""
 
 
 def find_joints(
@@ -72,6 +87,8 @@ def find_joints(
     use_periodicity: bool = True,
     assume_jointed: bool = False,
     estimator: str = DEFAULT_ESTIMATOR,
+    pattern: Any = None,
+    cracks: bool = True,
 ) -> JointDetection:
     """Decide whether a profile is a jointed pavement, and find its joints.
 
@@ -126,6 +143,11 @@ def find_joints(
         List joints without deciding whether the profile is jointed.
     estimator : {"gls", "lines"}
         Step detector (see :func:`detection_signals`).
+    pattern : Pattern or sequence of float, optional
+        Repeating slab lengths, in order (e.g. 12-13-19-18 ft as ``(3.6576, 3.9624, 5.7912,
+        5.4864)``): detection is constrained to that layout. [m]
+    cracks : bool
+        Also list faulted transverse cracks between the joints (flag ``"crack"``).
 
     Returns
     -------
@@ -244,6 +266,32 @@ def find_joints(
             if length is not None:
                 fit = _fits_anchors(rest * dx, strong[on] * dx, length, tol)
                 accepted |= set(int(i) for i in rest[fit])
+    pat: Pattern | None = None
+    layout_doc: dict[str, Any] | None = None
+    if not assume_jointed and use_periodicity and (pattern is not None or not given):
+        hyp = _pattern_hypothesis(peaks, sig.score, dx, span, t_hi, pattern, tol_frac,
+                                  (length, tol, frac, frac0, z) if jointed else None)
+        if hyp is not None:
+            pat, p_tol, p_frac, p_frac0, p_z, p_strong, p_level = hyp
+            jointed, length, tol, frac, frac0, z = True, None, p_tol, p_frac, p_frac0, p_z
+            strong, t_strong = p_strong, p_level
+            xs = strong * dx
+            on = _on_grid(xs, pat.period, tol)
+            reason = (f"jointed: {100 * frac:.0f} % of the gaps between strong candidates fit "
+                      f"the {pat.describe()}, against {100 * frac0:.0f} % by chance "
+                      f"(z = {z:.1f})")
+            accepted = set(int(i) for i in strong[on])
+            rest = peaks[(sig.score[peaks] >= t_hi**2) & (sig.score[peaks] < t_strong**2)]
+            fit = _fits_anchors(rest * dx, strong[on] * dx, pat.period, tol)
+            accepted |= set(int(i) for i in rest[fit])
+            sc = np.sqrt(sig.score[strong])
+            on_p50 = float(np.median(sc[on])) if on.any() else nan
+            off_p50 = float(np.median(sc[~on])) if (~on).any() else nan
+        elif pattern is not None:
+            jointed = False
+            reason = ("no joints found: the strong candidates do not fit the given pattern "
+                      f"{as_pattern(pattern).describe()}")
+            accepted = set()
     if jointed and use_periodicity and length is not None and peaks.size and t_lo < t_hi:
         acc = np.array(sorted(accepted), dtype=int)
         # the profile's own rate of off-grid local maxima above each level sets the threshold
@@ -261,7 +309,20 @@ def find_joints(
             accepted = _assist(sig.score, cand, accepted, dx, length, tol, len(y))
     idx = np.array(sorted(accepted), dtype=int)
     e_used = float(exclusion)
-    pos = _refine_positions(y, dx, idx, sig, e_used)
+    origin = np.array(["detected"] * idx.size, dtype=object)
+    if jointed and not assume_jointed and use_periodicity and idx.size:
+        if pat is None and length is not None:
+            pat = Pattern((length,))
+        if pat is not None:
+            idx, origin, t_eff, layout_doc = _layout_stage(
+                idx, peaks, sig, dx, len(y), pat, tol, t_eff, t_strong, t_lo, t_hi,
+                min_sp, float(exclusion) + float(window), cracks)
+    pos = np.empty(idx.size)
+    found = origin != "predicted"
+    pos[found] = _refine_positions(y, dx, idx[found], sig, e_used)
+    pos[~found] = idx[~found] * dx
+    order = np.argsort(pos, kind="stable")
+    pos, origin = pos[order], origin[order]
     evidence = JointEvidence(
         jointed=jointed,
         reason=reason,
@@ -281,9 +342,10 @@ def find_joints(
         score_off_grid_p50=off_p50,
         assist_threshold=t_eff,
         strong_threshold=t_strong,
+        layout=layout_doc,
     )
     return JointDetection(pos, length if jointed else (length if given else None), evidence,
-                          sig.noise)
+                          sig.noise, [str(o) for o in origin])
 
 
 def detect_joints(
@@ -423,3 +485,201 @@ def _assist(
         if not added:
             break
     return acc
+
+
+def _period_tolerance(positions: NDArray, period: float, dx: float) -> float:
+    """Half-width of the window about one period, from the spread of the distances near it. [m]
+
+    ``3.5`` robust standard deviations of the distances between candidates within 15 % of one
+    period, about the period (plus two samples), between 0.15 m and 0.5 m.
+    """
+    p = np.sort(positions)
+    dd = []
+    for k in range(1, p.size):
+        d = p[k:] - p[:-k]
+        if d.size == 0 or d.min() > 1.15 * period:
+            break
+        dd.append(d[np.abs(d - period) <= 0.15 * period])
+    r = np.concatenate(dd) - period if dd else np.zeros(0)
+    if r.size < 5:
+        return 0.5
+    spread = 1.4826 * float(np.median(np.abs(r - np.median(r))))
+    return float(np.clip(3.5 * spread + 2 * dx, 0.15, 0.5))
+
+
+def _pattern_hypothesis(
+    peaks: NDArray,
+    score: NDArray,
+    dx: float,
+    span: float,
+    t_hi: float,
+    pattern: Any,
+    tol_frac: float,
+    uniform: tuple[Any, float, float, float, float] | None,
+) -> tuple[Pattern, float, float, float, float, NDArray, float] | None:
+    """The repeating-pattern layout that best explains the strong candidates, if any.
+
+    At each level of ``THRESHOLD_LEVELS`` the period is estimated from the strong candidates'
+    autocorrelation over ``PERIOD_RANGE`` (or taken from the given pattern), the candidates on
+    that period's grid give the pattern (:func:`pattern_from_anchors`), and the fit of the gaps
+    between consecutive strong candidates to the pattern is tested against chance
+    (:func:`pattern_periodicity`); the level with the largest z is kept.  Without a given
+    pattern the hypothesis replaces a uniform verdict only when it is not itself uniform and
+    its z exceeds the uniform one's by 20 % (the pattern has more freedom).
+
+    Returns
+    -------
+    tuple or None
+        ``(pattern, tolerance [m], F, F0, z, strong candidate samples, level)``.
+    """
+    given = as_pattern(pattern) if pattern is not None else None
+    best: tuple[Pattern, float, float, float, float, NDArray, float] | None = None
+    for factor in THRESHOLD_LEVELS:
+        cands = peaks[score[peaks] >= (factor * t_hi) ** 2]
+        if cands.size < 2 * MIN_PERIODIC_GAPS + 2:
+            break
+        xc = cands * dx
+        if given is not None:
+            period: float | None = given.period
+        else:
+            period = estimate_slab_length(xc, length_range=PERIOD_RANGE, refine_pairs=True)
+        if period is None:
+            continue
+        tol = _period_tolerance(xc, period, dx)
+        on = _on_grid(xc, period, tol)
+        pat = given if given is not None else pattern_from_anchors(xc[on], period, tol)
+        if pat is None:
+            continue
+        tol = min(tol, max(0.15, tol_frac * min(pat.spacings)))
+        f, f0, zz = pattern_periodicity(xc, pat, tol, span)
+        if not np.isfinite(zz):
+            continue
+        if best is None or zz > best[4]:
+            best = (pat, tol, f, f0, zz, cands, factor * t_hi)
+    if best is None or best[2] < MIN_PERIODIC_FRACTION or best[4] < MIN_PERIODICITY_Z:
+        return None
+    if given is None and uniform is not None:
+        if best[0].uniform or best[4] < 1.2 * uniform[4]:
+            return None
+    return best
+
+
+def _layout_stage(
+    idx: NDArray,
+    peaks: NDArray,
+    sig: DetectionSignals,
+    dx: float,
+    n: int,
+    pat: Pattern,
+    tol: float,
+    t_eff: float,
+    t_strong: float,
+    t_lo: float,
+    t_hi: float,
+    min_sp: float,
+    edge: float,
+    cracks: bool,
+) -> tuple[NDArray, NDArray, float, dict[str, Any]]:
+    """Every joint of the layout: the anchors, the joints the pattern predicts, the cracks.
+
+    The anchors (joints found on the layout's grid) get their phases in the pattern
+    (:func:`assign_phases`; an anchor neither of whose links fits the pattern is dropped as off
+    the layout); the pattern then predicts the joints between them and beyond them
+    (:func:`fill_layout`), each placed on its most likely sample (:func:`snap_predicted`) and
+    counted as detected when its score there reaches the assist threshold (raised, as for the
+    uniform grid, until the profile's own local maxima off the layout would give fewer than
+    ``ASSIST_FALSE_RATE`` false joints per window).  With ``cracks``, strong step candidates
+    at least ``min_sp`` from every joint, with no strong step of the opposite sign within 3 m
+    (a patch or a pothole) and not a groove (``z_dip^2 <= S / 2``), are faulted cracks.
+
+    Returns
+    -------
+    idx : ndarray of int
+        Samples of the joints and cracks, ascending.
+    origin : ndarray of str
+        ``"detected"``, ``"predicted"`` or ``"crack"`` for each.
+    assist : float
+        The assist threshold used. [-]
+    layout : dict
+        The layout found: pattern, tolerance and counts (for the evidence).
+    """
+    score = sig.score
+    xa = idx * dx
+    sigma = max(tol / 3.5, dx)
+    n_dropped = 0
+    while True:
+        ph, sl, res = assign_phases(xa, pat, sigma)
+        good = np.abs(res) <= tol
+        bad_left = np.concatenate([[True], ~good])
+        bad_right = np.concatenate([~good, [True]])
+        drop = bad_left & bad_right if xa.size > 2 else np.zeros(xa.size, dtype=bool)
+        if not drop.any():
+            break
+        n_dropped += int(drop.sum())
+        idx, xa = idx[~drop], xa[~drop]
+    x_hi = (n - 1) * dx - edge
+    pred, pph = fill_layout(xa, ph, sl, good, pat, edge, x_hi)
+    if pred.size and xa.size:
+        j = np.clip(np.searchsorted(xa, pred), 1, max(xa.size - 1, 1))
+        near = np.minimum(np.abs(pred - xa[np.minimum(j, xa.size - 1)]),
+                          np.abs(pred - xa[j - 1]))
+        pred = pred[near >= 0.5 * min_sp]
+    layout_x = np.sort(np.concatenate([xa, pred]))
+    # the assist threshold from the profile's own local maxima off the layout
+    if layout_x.size and peaks.size and t_lo < t_hi:
+        xp = peaks * dx
+        j = np.clip(np.searchsorted(layout_x, xp), 1, max(layout_x.size - 1, 1))
+        resid = np.minimum(np.abs(xp - layout_x[np.minimum(j, layout_x.size - 1)]),
+                           np.abs(xp - layout_x[j - 1]))
+        off = resid > 2 * tol
+        span = (n - 1) * dx
+        off_len = max(span - layout_x.size * 4 * tol, 0.1 * span)
+        speaks = np.sort(np.sqrt(score[peaks[off]]))[::-1]
+        n_allowed = int(np.floor(ASSIST_FALSE_RATE * off_len / (2 * tol)))
+        t_eff = float(min(max(t_lo, speaks[n_allowed]), t_hi)) if speaks.size > n_allowed \
+            else t_lo
+    ip = snap_predicted(score, dx, pred, tol, max(tol / 2.0, 2 * dx))
+    det = np.nan_to_num(score[ip], nan=0.0) >= t_eff**2
+    all_idx = np.concatenate([idx, ip])
+    org = np.concatenate([np.full(idx.size, "detected", dtype=object),
+                          np.where(det, "detected", "predicted").astype(object)])
+    # one joint per sample (a prediction snapped onto an anchor): the first (anchor) kept
+    order = np.argsort(all_idx, kind="stable")
+    all_idx, org = all_idx[order], org[order]
+    keep = np.concatenate([[True], np.diff(all_idx) > 0]) if all_idx.size else np.zeros(0, bool)
+    all_idx, org = all_idx[keep], org[keep]
+    n_cracks = 0
+    if cracks and all_idx.size >= 2:
+        strong = peaks[score[peaks] >= t_strong**2]
+        xs = strong * dx
+        xj = all_idx * dx
+        j = np.clip(np.searchsorted(xj, xs), 1, xj.size - 1)
+        dist = np.minimum(np.abs(xs - xj[j]), np.abs(xs - xj[j - 1]))
+        zd = np.nan_to_num(sig.z_dip[strong], nan=0.0)
+        step_like = zd**2 <= 0.5 * score[strong]
+        inside = (xs > xj[0]) & (xs < xj[-1])
+        sign = np.sign(sig.step[strong])
+        lone = np.ones(strong.size, dtype=bool)
+        for k in range(strong.size):
+            near = np.abs(xs - xs[k]) <= 3.0
+            near[k] = False
+            if np.any(near & (sign == -sign[k])):
+                lone[k] = False
+        is_crack = (dist >= min_sp) & step_like & inside & lone
+        if is_crack.any():
+            all_idx = np.concatenate([all_idx, strong[is_crack]])
+            org = np.concatenate([org, np.full(int(is_crack.sum()), "crack", dtype=object)])
+            order = np.argsort(all_idx, kind="stable")
+            all_idx, org = all_idx[order], org[order]
+            n_cracks = int(is_crack.sum())
+    doc: dict[str, Any] = {
+        **pat.rotated(int(ph[0]) if ph.size else 0).to_dict(),
+        "tolerance_m": float(tol),
+        "n_anchors": int(xa.size),
+        "n_anchors_dropped": n_dropped,
+        "n_links_off_pattern": int((~good).sum()),
+        "n_predicted_detected": int(det.sum()),
+        "n_predicted": int(np.count_nonzero(org == "predicted")),
+        "n_cracks": n_cracks,
+    }
+    return all_idx, org, t_eff, doc

@@ -91,6 +91,7 @@ def estimate_slab_length(
     length_range: tuple[float, float] = SLAB_LENGTH_RANGE,
     resolution: float = 0.01,
     min_fit_fraction: float = 0.5,
+    refine_pairs: bool = False,
 ) -> float | None:
     """Slab length from the autocorrelation of a train of detected joints. [m]
 
@@ -121,6 +122,10 @@ def estimate_slab_length(
         Grid of the pulse train. [m]
     min_fit_fraction : float
         Least fraction of the consecutive distances that must fit. [-]
+    refine_pairs : bool
+        Refine by the median distance between any two joints within 15 % of the estimate
+        instead (the period of a repeating pattern, which consecutive joints do not span); no
+        consecutive-fit test then.
 
     Returns
     -------
@@ -180,6 +185,16 @@ def estimate_slab_length(
     best = comb[pk].max()
     first = pk[comb[pk] >= 0.8 * best][0]
     est = float(lags[first] * resolution)
+    if refine_pairs:
+        # a repeating pattern: the distances from each joint to the joints about one period on
+        dd = []
+        for k in range(1, p.size):
+            dk = p[k:] - p[:-k]
+            if dk.size == 0 or dk.min() > 1.15 * est:
+                break
+            dd.append(dk[np.abs(dk - est) <= 0.15 * est])
+        near = np.concatenate(dd) if dd else np.zeros(0)
+        return float(np.median(near)) if near.size >= 3 else None
     d = np.diff(p)
     mult = np.round(d / est)
     ok = (mult >= 1) & (np.abs(d - mult * est) <= 0.15 * est)
@@ -249,6 +264,9 @@ class JointEvidence:
     strong_threshold : float
         ``sqrt(S)`` of the strong candidates: ``threshold`` times the level of
         ``THRESHOLD_LEVELS`` whose candidates are the most periodic. [-]
+    layout : dict or None
+        The layout found (pattern of slab lengths, tolerance, anchors, predicted joints and
+        cracks; see :func:`~jointride.profiles.faults.detect.find_joints`). [m]
     """
 
     jointed: bool
@@ -269,6 +287,7 @@ class JointEvidence:
     score_off_grid_p50: float
     assist_threshold: float
     strong_threshold: float
+    layout: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary; keys ``<quantity>_<unit>`` (``_sigma``: robust SDs).
@@ -299,6 +318,7 @@ class JointEvidence:
             "score_off_grid_p50_sigma": finite_or_none(self.score_off_grid_p50),
             "assist_threshold_sigma": finite_or_none(self.assist_threshold),
             "strong_threshold_sigma": finite_or_none(self.strong_threshold),
+            "layout": None if self.layout is None else dict(self.layout),
         }
 
 

@@ -17,6 +17,7 @@ from ._common import (
     DEFAULT_SLAB_TOLERANCE,
     DEFAULT_THRESHOLD,
     DEFAULT_WINDOW,
+    FLAG_OK,
     _as_elevation,
     _positive,
     _windows,
@@ -31,6 +32,7 @@ from .measure import (
     _measure,
     _transition,
 )
+from .pattern import as_pattern
 
 #: Metres per international mile.
 METRES_PER_MILE = UNITS["length"]["mi"]
@@ -80,6 +82,14 @@ class FaultSurvey:
     exclusions : ndarray
         Exclusion half-width used at each joint (wider where the step is
         spread over a transition zone; NaN where flagged). [m]
+    origin : list of str or None
+        How each joint was found (:attr:`origins`): ``"detected"`` (its step or groove stands
+        out), ``"predicted"`` (where the layout puts a joint whose step is too small to detect;
+        measured there all the same), ``"paired"`` (found in the other wheel path, measured
+        here at the skew-corrected position), ``"crack"`` (a faulted transverse crack between
+        joints, AASHTO R 36 clause 1.2: "across a transverse joint or crack"), ``"given"``.
+        A measured joint's flag is its origin when not ``"detected"`` (``"predicted"``,
+        ``"paired"``, ``"crack"``).
     """
 
     joints: NDArray
@@ -91,6 +101,19 @@ class FaultSurvey:
     parameters: dict[str, Any] = field(default_factory=dict)
     evidence: JointEvidence | None = None
     exclusions: NDArray | None = None
+    origin: list[str] | None = None
+
+    @property
+    def layout(self) -> dict[str, Any] | None:
+        """The joint layout found (pattern, tolerance, counts), or None. [m]"""
+        return None if self.evidence is None else self.evidence.layout
+
+    @property
+    def origins(self) -> list[str]:
+        """How each joint was found: detected, predicted, crack, paired or given."""
+        if self.origin is not None:
+            return list(self.origin)
+        return ["given" if self.evidence is None else "detected"] * self.count
 
     @property
     def jointed(self) -> bool:
@@ -243,6 +266,8 @@ def fault_survey(
     estimator: str = DEFAULT_ESTIMATOR,
     transition: float = DEFAULT_TRANSITION,
     assume_jointed: bool = False,
+    pattern: Any = None,
+    cracks: bool = True,
 ) -> FaultSurvey:
     """Find the joints of a profile (unless ``joints`` is given) and measure their faults.
 
@@ -260,6 +285,10 @@ def fault_survey(
         As :func:`measure_faults`. [m]
     threshold, assist_threshold, min_spacing, slab_tolerance, assume_jointed
         As :func:`find_joints`.
+    pattern : Pattern or sequence of float, optional
+        Repeating slab lengths in order, when the layout is known (:func:`find_joints`). [m]
+    cracks : bool
+        Also find and measure faulted transverse cracks between the joints.
 
     Returns
     -------
@@ -286,14 +315,21 @@ def fault_survey(
             slab_tolerance=slab_tolerance,
             assume_jointed=assume_jointed,
             estimator=estimator,
+            pattern=pattern,
+            cracks=cracks,
         )
         xj, length, evidence = det.positions, det.slab_length, det.evidence
+        origin = det.origin
         noise = det.noise  # the detector's noise model serves the measurement too
     else:
         xj = np.sort(_check_joints(joints))
         length = None if slab_length is None else _positive(slab_length, "slab_length")
+        origin = ["given"] * int(np.size(xj))
     est = _check_estimator(estimator)
     faults, flags, used = _measure(y, dx, np.asarray(xj, dtype=float), e, w, est, tr, noise)
+    if origin is None:
+        origin = ["detected"] * len(flags)
+    flags = _origin_flags(flags, origin)
     params = {
         "exclusion_m": e,
         "window_m": w,
@@ -305,6 +341,9 @@ def fault_survey(
         "estimator": est,
         "joints_given": joints is not None,
         "assume_jointed": bool(assume_jointed),
+        "pattern_given_m": (None if pattern is None
+                            else [float(v) for v in as_pattern(pattern).spacings]),
+        "cracks": bool(cracks),
         "sign": "approach minus leave (AASHTO R 36): positive = step down in travel direction",
     }
     return FaultSurvey(
@@ -317,4 +356,11 @@ def fault_survey(
         parameters=params,
         evidence=evidence,
         exclusions=used,
+        origin=list(origin),
     )
+
+
+def _origin_flags(flags: list[str], origin: list[str]) -> list[str]:
+    """A measured joint's flag: ``"ok"`` when detected or given, else how it was found."""
+    return [o if f == FLAG_OK and o not in ("detected", "given") else f
+            for f, o in zip(flags, origin, strict=True)]
