@@ -107,7 +107,9 @@ Modules
 ``signals``  the step and dip detectors;
 ``layout``   slab length, periodicity, joint layouts;
 ``detect``   :func:`find_joints`, :func:`detect_joints`;
-``survey``   :class:`FaultSurvey`, :func:`fault_survey`.
+``pattern``  joint layouts: repeating patterns, phases, predicted joints;
+``survey``   :class:`FaultSurvey`, :func:`fault_survey`;
+``paths``    two wheel paths: pairing, skew, :func:`survey_wheel_paths`.
 """
 
 from __future__ import annotations
@@ -116,6 +118,8 @@ from ._common import FLAG_EDGE, FLAG_FEW, FLAG_NAN, FLAG_OK
 from .detect import JointDetection, detect_joints, find_joints
 from .layout import JointEvidence, estimate_slab_length, periodicity
 from .measure import measure_faults, noise_model, resolution, side_masks
+from .paths import pair_joints, skew_offset, survey_wheel_paths
+from .pattern import Pattern, as_pattern
 from .signals import DetectionSignals, detection_signals
 from .survey import FAULT_THRESHOLDS_MM, FaultSurvey, fault_survey
 
@@ -126,6 +130,11 @@ __all__ = [
     "FLAG_NAN",
     "FLAG_OK",
     "DetectionSignals",
+    "Pattern",
+    "as_pattern",
+    "pair_joints",
+    "skew_offset",
+    "survey_wheel_paths",
     "FaultSurvey",
     "JointDetection",
     "JointEvidence",

@@ -46,6 +46,7 @@ from .pattern import (
     fill_layout,
     pattern_from_anchors,
     pattern_periodicity,
+    period_partners,
     snap_predicted,
 )
 from .signals import DetectionSignals, _local_maxima, _refine_positions, detection_signals
@@ -241,7 +242,10 @@ def find_joints(
         jointed = False
         reason = (f"no joints found: {_n_candidates(strong.size)} too few to show a "
                   f"slab length (at least {MIN_PERIODIC_GAPS + 1} needed)")
-    elif frac < MIN_PERIODIC_FRACTION or z < MIN_PERIODICITY_Z:
+    elif (frac < MIN_PERIODIC_FRACTION or z < MIN_PERIODICITY_Z) and not (
+            on.mean() >= 0.5 and z >= 2 * MIN_PERIODICITY_Z):
+        # (long slabs with many faulted cracks between the joints break the consecutive gaps
+        # but leave most strong candidates on the grid: jointed when z is twice the threshold)
         jointed = False
         reason = (f"no joints found: {100 * frac:.0f} % of the gaps between strong candidates "
                   f"fit a slab length of {length:.2f} m, against {100 * frac0:.0f} % by chance "
@@ -252,6 +256,9 @@ def find_joints(
         reason = (f"jointed: {100 * frac:.0f} % of the gaps between strong candidates fit a slab "
                   f"length of {length:.2f} m, against {100 * frac0:.0f} % by chance "
                   f"(z = {z:.1f})")
+        if frac < MIN_PERIODIC_FRACTION:
+            reason += (f"; {100 * on.mean():.0f} % of them lie on its grid (the others between "
+                       "the joints: cracks or other events)")
     sc = np.sqrt(sig.score[strong])
     on_p50 = float(np.median(sc[on])) if on.any() else nan
     off_p50 = float(np.median(sc[~on])) if (~on).any() else nan
@@ -276,14 +283,15 @@ def find_joints(
             jointed, length, tol, frac, frac0, z = True, None, p_tol, p_frac, p_frac0, p_z
             strong, t_strong = p_strong, p_level
             xs = strong * dx
-            on = _on_grid(xs, pat.period, tol)
+            on = period_partners(xs, pat.period, tol) >= 2
             reason = (f"jointed: {100 * frac:.0f} % of the gaps between strong candidates fit "
                       f"the {pat.describe()}, against {100 * frac0:.0f} % by chance "
                       f"(z = {z:.1f})")
             accepted = set(int(i) for i in strong[on])
             rest = peaks[(sig.score[peaks] >= t_hi**2) & (sig.score[peaks] < t_strong**2)]
-            fit = _fits_anchors(rest * dx, strong[on] * dx, pat.period, tol)
-            accepted |= set(int(i) for i in rest[fit])
+            both = np.sort(np.concatenate([strong[on], rest]))
+            fit = period_partners(both * dx, pat.period, tol) >= 2
+            accepted |= set(int(i) for i in both[fit])
             sc = np.sqrt(sig.score[strong])
             on_p50 = float(np.median(sc[on])) if on.any() else nan
             off_p50 = float(np.median(sc[~on])) if (~on).any() else nan
@@ -546,7 +554,7 @@ def _pattern_hypothesis(
         if period is None:
             continue
         tol = _period_tolerance(xc, period, dx)
-        on = _on_grid(xc, period, tol)
+        on = period_partners(xc, period, tol) >= 2
         pat = given if given is not None else pattern_from_anchors(xc[on], period, tol)
         if pat is None:
             continue

@@ -180,6 +180,41 @@ def pattern_from_anchors(positions: ArrayLike, period: float, tol: float) -> Pat
     return Pattern(tuple(float(v) for v in a))
 
 
+def period_partners(positions: ArrayLike, period: float, tol: float) -> NDArray:
+    """Number of other candidates one, two and three periods away (within ``tol sqrt(k)``).
+
+    The joints of a repeating pattern repeat every period, whatever the slabs in between; an
+    isolated event (a crack, a pothole, a patch end) has a partner at a given distance only by
+    chance.  Each of the six distances ``+-k P`` counts at most once. [-]
+
+    Parameters
+    ----------
+    positions : array_like
+        Candidate positions, ascending. [m]
+    period : float
+        Period of the layout. [m]
+    tol : float
+        Half-width of the window about one period. [m]
+
+    Returns
+    -------
+    ndarray of int
+        Partners of each candidate, 0 to 6.
+    """
+    x = np.asarray(positions, dtype=float)
+    out = np.zeros(x.size, dtype=np.int64)
+    if x.size < 2:
+        return out
+    for k in (1, 2, 3):
+        half = tol * np.sqrt(k)
+        for sgn in (-1.0, 1.0):
+            target = x + sgn * k * period
+            j = np.clip(np.searchsorted(x, target), 1, x.size - 1)
+            d = np.minimum(np.abs(x[j] - target), np.abs(x[j - 1] - target))
+            out += d <= half
+    return out
+
+
 def _hops(pattern: Pattern, n_max: int) -> NDArray:
     """``H[q, n]``: distance from the joint of phase ``q`` to the joint ``n`` slabs on. [m]"""
     m = pattern.m
@@ -383,6 +418,7 @@ __all__ = [
     "fill_layout",
     "pattern_from_anchors",
     "pattern_periodicity",
+    "period_partners",
     "snap_predicted",
 ]
 

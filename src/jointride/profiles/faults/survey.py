@@ -90,6 +90,15 @@ class FaultSurvey:
         joints, AASHTO R 36 clause 1.2: "across a transverse joint or crack"), ``"given"``.
         A measured joint's flag is its origin when not ``"detected"`` (``"predicted"``,
         ``"paired"``, ``"crack"``).
+    noise : (float, float) or None
+        ``(q, sn2)`` of the roughness model the faults were measured with
+        (:func:`~jointride.profiles.faults.noise_model`). [m^2/m, m^2]
+    pairing : dict or None
+        With two wheel paths (:func:`~jointride.profiles.faults.survey_wheel_paths`): the other
+        path, the skew offset [m], joints paired and recovered.
+    pair_offsets : ndarray or None
+        Per joint, the position of the same joint in the other wheel path minus its own (NaN
+        when unpaired): the skew at each joint. [m]
     """
 
     joints: NDArray
@@ -102,6 +111,9 @@ class FaultSurvey:
     evidence: JointEvidence | None = None
     exclusions: NDArray | None = None
     origin: list[str] | None = None
+    noise: tuple[float, float] | None = None
+    pairing: dict[str, Any] | None = None
+    pair_offsets: NDArray | None = None
 
     @property
     def layout(self) -> dict[str, Any] | None:
@@ -175,7 +187,20 @@ class FaultSurvey:
             "evidence": None if self.evidence is None else self.evidence.to_dict(),
             "exclusions_m": ([] if self.exclusions is None
                              else [finite_or_none(v) for v in self.exclusions]),
+            "origins": self.origins,
+            "counts": self.counts,
+            "layout": self.layout,
+            "pairing": self.pairing,
+            "pair_offsets_m": ([] if self.pair_offsets is None
+                               else [finite_or_none(v) for v in self.pair_offsets]),
         }
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Joints by how they were found: detected, predicted, paired, crack, given. [-]"""
+        org = self.origins
+        return {f"n_{k}": sum(o == k for o in org)
+                for k in ("detected", "predicted", "paired", "crack", "given")}
 
     def summary(self, start: float = 0.0, channel: str = "",
                 slab_given: bool = False) -> dict[str, Any]:
@@ -211,12 +236,18 @@ class FaultSurvey:
             "slab_length_source": "given (--slab-length)" if slab_given else "estimated",
             "length_m": float(self.length),
             "joints_per_km": finite_or_none(stats.get("joints_per_km", float("nan"))),
+            **self.counts,
             "joints": [
                 {"position_m": float(x + start), "fault_mm": finite_or_none(MM_PER_M * f),
-                 "flag": flag}
-                for x, f, flag in zip(np.asarray(self.joints), np.asarray(self.faults),
-                                      self.flags, strict=True)
+                 "flag": flag, "origin": org,
+                 **({} if po is None else {"skew_offset_m": finite_or_none(po)})}
+                for x, f, flag, org, po in zip(
+                    np.asarray(self.joints), np.asarray(self.faults), self.flags, self.origins,
+                    [None] * self.count if self.pair_offsets is None else self.pair_offsets,
+                    strict=True)
             ],
+            "layout": self.layout,
+            "pairing": self.pairing,
             "sign": ("approach minus leave slab (AASHTO R 36): positive = step down in "
                      "travel direction"),
             "jointed": bool(self.jointed),
@@ -232,12 +263,13 @@ class FaultSurvey:
         return out
 
     def to_frame(self) -> Any:
-        """One row per joint: ``position_m``, ``fault_m``, ``fault_mm``, ``flag`` (pandas).
+        """One row per joint: position, fault, flag, origin and skew offset (pandas).
 
         Returns
         -------
         pandas.DataFrame
-            Positions from the first sample [m], faults [m] and [mm], flags.
+            ``position_m`` from the first sample [m], ``fault_m`` [m], ``fault_mm`` [mm],
+            ``flag``, ``origin`` and ``skew_offset_m`` (to the other wheel path; NaN). [m]
         """
         import pandas as pd
 
@@ -247,6 +279,9 @@ class FaultSurvey:
                 "fault_m": self.faults,
                 "fault_mm": self.faults * 1000.0,
                 "flag": self.flags,
+                "origin": self.origins,
+                "skew_offset_m": (np.full(self.count, np.nan) if self.pair_offsets is None
+                                  else self.pair_offsets),
             }
         )
 
@@ -357,6 +392,7 @@ def fault_survey(
         evidence=evidence,
         exclusions=used,
         origin=list(origin),
+        noise=noise,
     )
 
 

@@ -1,0 +1,248 @@
+"""Fault surveys of two wheel paths together: joints paired across the lane, the skew, and the
+joints one path alone would miss.
+
+A transverse joint crosses both wheel paths; a skewed joint (cut at an angle to the lane, as
+many agencies do so that the two wheels of an axle do not cross it at once) meets the right
+wheel path a fixed distance after the left one: ``skew x track width``.  The saw-cut
+jitter of a joint is the same in both wheel paths.  So a joint whose step stands out in one
+wheel path tells the other where that joint is, to within the small variation of the skew,
+better than the layout's prediction does.  :func:`survey_wheel_paths` surveys each wheel path
+(:func:`~jointride.profiles.faults.fault_survey`), pairs the joints (:func:`pair_joints`),
+takes the typical offset (the skew), and measures in each path, at the paired position, every
+joint detected in the other that this path only predicted or missed (origin ``"paired"``).  A
+path whose own survey found no joints takes the other path's layout.
+
+Positions are from the first sample. [m]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ...errors import InputError
+from ._common import _as_elevation, _windows
+from .measure import DEFAULT_EXCLUSION, DEFAULT_WINDOW, _check_estimator, _measure, _transition
+from .survey import FaultSurvey, _origin_flags, fault_survey
+
+#: Largest offset between the two wheel paths' crossings of one joint (a skew of about 1:2 over
+#: a 1.8 m track). [m]
+MAX_SKEW_OFFSET = 1.0
+#: Half-width about the skew-corrected position within which a joint of the other wheel path
+#: is the same joint. [m]
+PAIR_TOLERANCE = 0.15
+
+
+def pair_joints(a: ArrayLike, b: ArrayLike, offset: float = 0.0,
+                tol: float = MAX_SKEW_OFFSET) -> tuple[NDArray, NDArray]:
+    """One-to-one pairs of joints of two wheel paths, nearest first.
+
+    Parameters
+    ----------
+    a, b : array_like
+        Joint positions of the two wheel paths. [m]
+    offset : float
+        Expected position in ``b`` minus position in ``a`` (the skew offset). [m]
+    tol : float
+        Largest distance from ``a + offset`` to its pair in ``b``. [m]
+
+    Returns
+    -------
+    ia, ib : ndarray of int
+        Indices of the paired joints in ``a`` and ``b``, ascending in ``a``.
+    """
+    xa = np.asarray(a, dtype=float)
+    xb = np.asarray(b, dtype=float)
+    if xa.size == 0 or xb.size == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    order_b = np.argsort(xb)
+    sb = xb[order_b]
+    # the candidates in b of each joint of a: its two neighbours about a + offset
+    t = xa + offset
+    j = np.clip(np.searchsorted(sb, t), 1, max(sb.size - 1, 1))
+    cand_i = np.concatenate([np.arange(xa.size), np.arange(xa.size)])
+    cand_j = np.concatenate([np.minimum(j, sb.size - 1), j - 1])
+    d = np.abs(sb[cand_j] - t[cand_i])
+    ok = d <= tol
+    cand_i, cand_j, d = cand_i[ok], cand_j[ok], d[ok]
+    used_a = np.zeros(xa.size, dtype=bool)
+    used_b = np.zeros(sb.size, dtype=bool)
+    ia, ib = [], []
+    for k in np.argsort(d, kind="stable"):
+        i, jj = int(cand_i[k]), int(cand_j[k])
+        if used_a[i] or used_b[jj]:
+            continue
+        used_a[i] = used_b[jj] = True
+        ia.append(i)
+        ib.append(int(order_b[jj]))
+    ia_a = np.asarray(ia, dtype=np.int64)
+    ib_a = np.asarray(ib, dtype=np.int64)
+    order = np.argsort(ia_a)
+    return ia_a[order], ib_a[order]
+
+
+def skew_offset(first: FaultSurvey, second: FaultSurvey) -> float:
+    """Typical offset between the two wheel paths' crossings of a joint (second - first). [m]
+
+    The median offset over the pairs of joints detected in both paths (within
+    ``MAX_SKEW_OFFSET``), refined once over the pairs within ``PAIR_TOLERANCE`` of it; NaN with
+    fewer than three pairs.
+
+    Parameters
+    ----------
+    first, second : FaultSurvey
+        Surveys of the two wheel paths of one profile.
+
+    Returns
+    -------
+    float
+        Position in ``second`` minus position in ``first``. [m]
+    """
+    da = np.array([o == "detected" for o in first.origins], dtype=bool)
+    db = np.array([o == "detected" for o in second.origins], dtype=bool)
+    xa, xb = first.joints[da], second.joints[db]
+    ia, ib = pair_joints(xa, xb)
+    if ia.size < 3:
+        return float("nan")
+    off = float(np.median(xb[ib] - xa[ia]))
+    ia, ib = pair_joints(xa, xb, off, PAIR_TOLERANCE)
+    if ia.size < 3:
+        return off
+    return float(np.median(xb[ib] - xa[ia]))
+
+
+def _recover(
+    target: FaultSurvey, other: FaultSurvey, offset: float, x_max: float, edge: float
+) -> tuple[NDArray, list[str]]:
+    """The target path's joints with the other path's detected joints brought in. [m]
+
+    A joint the target only predicted moves to the other path's detected joint (shifted by the
+    offset) when one lies within ``PAIR_TOLERANCE``; a detected joint of the other path with no
+    joint of the target within the tolerance is added.  Both get origin ``"paired"``.
+    """
+    x = np.asarray(target.joints, dtype=float).copy()
+    org = list(target.origins)
+    det_other = np.array([o == "detected" for o in other.origins], dtype=bool)
+    xo = np.asarray(other.joints, dtype=float)[det_other] - offset
+    if xo.size == 0:
+        return x, org
+    ia, ib = pair_joints(x, xo, 0.0, PAIR_TOLERANCE)
+    paired_o = np.zeros(xo.size, dtype=bool)
+    paired_o[ib] = True
+    for i, j in zip(ia, ib, strict=True):
+        if org[i] == "predicted":
+            x[i] = xo[j]
+            org[i] = "paired"
+    # joints of the other path that the target has nothing for (nor a crack near them)
+    add = xo[~paired_o]
+    if x.size:
+        jj = np.clip(np.searchsorted(np.sort(x), add), 1, max(x.size - 1, 1))
+        sx = np.sort(x)
+        near = np.minimum(np.abs(add - sx[np.minimum(jj, sx.size - 1)]), np.abs(add - sx[jj - 1]))
+        add = add[near > 1.0]
+    add = add[(add >= edge) & (add <= x_max - edge)]
+    if add.size:
+        x = np.concatenate([x, add])
+        org += ["paired"] * add.size
+    order = np.argsort(x, kind="stable")
+    return x[order], [org[i] for i in order]
+
+
+def survey_wheel_paths(
+    elevations: Mapping[str, ArrayLike],
+    spacing: float,
+    *,
+    pair: bool = True,
+    **options: Any,
+) -> dict[str, FaultSurvey]:
+    """Fault surveys of the wheel paths of one profile, joints paired across the lane.
+
+    Each wheel path is surveyed on its own (:func:`~jointride.profiles.faults.fault_survey`
+    with ``options``).  With two paths and ``pair``, the joints detected in both are paired
+    and their typical offset is the skew (:func:`skew_offset`); then in each path every joint
+    it only predicted, and every joint detected in the other path that it missed, is measured
+    at the other path's position shifted by the skew (origin and flag ``"paired"``; the saw cut
+    is where the other wheel path saw its step).  A path found not jointed takes the other's
+    joints.  Each survey's ``pairing`` says what was done; ``pair_offsets`` gives, per joint, the
+    position of its pair in the other path minus its own (NaN when unpaired).
+
+    Parameters
+    ----------
+    elevations : mapping of str to array_like
+        Wheel-path profiles by name (one or two), all of the same length; NaN = dropout. [m]
+    spacing : float
+        Sample interval. [m]
+    pair : bool
+        Pair the joints across the wheel paths (with two paths).
+    **options
+        Keyword arguments of :func:`~jointride.profiles.faults.fault_survey` (``joints``
+        excluded).
+
+    Returns
+    -------
+    dict of str to FaultSurvey
+        One survey per wheel path, in the order given.
+    """
+    if not elevations:
+        raise InputError("elevations: expected one or two wheel-path channels")
+    if "joints" in options:
+        raise InputError("joints: not an option of survey_wheel_paths (give joints to "
+                         "fault_survey, one wheel path at a time)")
+    ys = {k: _as_elevation(v, f"elevations[{k!r}]") for k, v in elevations.items()}
+    lengths = {k: v.size for k, v in ys.items()}
+    if len(set(lengths.values())) > 1:
+        raise InputError(f"elevations: wheel paths differ in length ({lengths}); expected one "
+                         "profile of several wheel paths")
+    out = {k: fault_survey(y, spacing, **options) for k, y in ys.items()}
+    if not pair or len(out) != 2:
+        return out
+    (na, sa), (nb, sb) = out.items()
+    dx = sa.spacing
+    e, w = _windows(dx, options.get("exclusion", DEFAULT_EXCLUSION),
+                    options.get("window", DEFAULT_WINDOW))
+    est = _check_estimator(options.get("estimator", "gls"))
+    tr = _transition(options.get("transition", 0.06))
+    if sa.jointed and sb.jointed:
+        off = skew_offset(sa, sb)
+    elif sa.jointed or sb.jointed:
+        off = 0.0  # nothing to pair: the other path's joints as they are
+    else:
+        return out
+    if not np.isfinite(off):
+        off = 0.0
+    new: dict[str, FaultSurvey] = {}
+    for name, target, other, shift in ((na, sa, sb, off), (nb, sb, sa, -off)):
+        x, org = _recover(target, other, shift, target.length, e + w)
+        n_rec = sum(o == "paired" for o in org)
+        faults, flags, used = _measure(ys[name], dx, x, e, w, est, tr, target.noise)
+        flags = _origin_flags(flags, org)
+        pairing = {
+            "other_wheel_path": nb if name == na else na,
+            "skew_offset_m": float(shift),
+            "n_paired": 0,
+            "n_recovered": int(n_rec),
+            "layout_from_other_path": bool(not target.jointed),
+        }
+        new[name] = replace(target, joints=x, faults=faults, flags=flags, exclusions=used,
+                            origin=org, pairing=pairing)
+    # per-joint offsets to the pair in the other path, after recovery
+    a, b = new[na], new[nb]
+    ia, ib = pair_joints(a.joints, b.joints, off, PAIR_TOLERANCE)
+    for s, i_s, i_o, sign in ((a, ia, ib, 1.0), (b, ib, ia, -1.0)):
+        po = np.full(s.count, np.nan)
+        other_x = (b if s is a else a).joints
+        po[i_s] = other_x[i_o] - s.joints[i_s]
+        s.pair_offsets = po
+        assert s.pairing is not None
+        s.pairing["n_paired"] = int(i_s.size)
+        s.pairing["skew_offset_p50_m"] = (float(np.median(sign * po[i_s])) * sign
+                                          if i_s.size else float("nan"))
+    return new
+
+
+__all__ = ["MAX_SKEW_OFFSET", "PAIR_TOLERANCE", "pair_joints", "skew_offset",
+           "survey_wheel_paths"]
