@@ -18,7 +18,9 @@ increments, df 3).  The survey is not told the layout.
 Scoring, per wheel path, pooled over both:
 
 * a listed entry (any flag) matches a true joint or crack within 0.10 m, one-to-one,
-  nearest first (``match`` of ``validate_faults.py``);
+  nearest first (``match`` of ``validate_faults.py``); then an entry flagged ``predicted``
+  (a joint of the layout whose step is too small to place it) matches a still unmatched true
+  joint within 0.6 m (``PREDICTED_TOL``, the largest window about a predicted joint);
 * recall: matched true joints with |fault| >= 1 mm over all such (cracks separately);
 * false joints per km: unmatched listed entries per km of wheel path;
 * fault error: |listed - true| over the matched entries with a finite fault, P50/P90;
@@ -62,6 +64,8 @@ from validate_faults import match  # noqa: E402
 FT = 0.3048
 MILE = 1609.344
 SECTION = 160.9344  # 0.1 mi, 23 CFR 490.309(b)(1)(i)(C)
+#: Matching radius of an entry flagged predicted (the largest predicted window). [m]
+PREDICTED_TOL = 0.6
 MATCH_TOL = 0.10
 BIG = 1e-3  # faults counted by the recall [m]
 
@@ -168,6 +172,15 @@ def score_cell(syn: Any, surveys: dict[str, Any], dx: float, sc: Score) -> None:
         ff = np.asarray(s.faults, dtype=float)
         flags = list(s.flags)
         pairs = match(xt, xf, MATCH_TOL)
+        # a predicted entry stands for a joint whose step is too small to place it: it matches
+        # a true joint still unmatched within the layout's window (PREDICTED_TOL)
+        used_t = {a for a, _ in pairs}
+        used_f = {b for _, b in pairs}
+        rest_f = [b for b in range(len(xf)) if b not in used_f and flags[b] == "predicted"]
+        rest_t = [a for a in range(len(xt)) if a not in used_t]
+        if rest_f and rest_t:
+            extra = match(xt[rest_t], xf[rest_f], PREDICTED_TOL)
+            pairs = pairs + [(rest_t[a], rest_f[b]) for a, b in extra]
         ti = np.array([p[0] for p in pairs], dtype=int)
         fi = np.array([p[1] for p in pairs], dtype=int)
         hit = np.zeros(len(xt), dtype=bool)

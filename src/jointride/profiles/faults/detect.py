@@ -154,6 +154,44 @@ def find_joints(
     -------
     JointDetection
     """
+    return _find_joints(
+        elevation,
+        spacing,
+        slab_length=slab_length,
+        threshold=threshold,
+        assist_threshold=assist_threshold,
+        exclusion=exclusion,
+        window=window,
+        min_spacing=min_spacing,
+        slab_tolerance=slab_tolerance,
+        use_periodicity=use_periodicity,
+        assume_jointed=assume_jointed,
+        estimator=estimator,
+        pattern=pattern,
+        cracks=cracks,
+        depth=0,
+    )
+
+
+def _find_joints(
+    elevation: ArrayLike,
+    spacing: float,
+    *,
+    slab_length: float | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+    assist_threshold: float = DEFAULT_ASSIST_THRESHOLD,
+    exclusion: float = DEFAULT_EXCLUSION,
+    window: float = DEFAULT_WINDOW,
+    min_spacing: float = DEFAULT_MIN_SPACING,
+    slab_tolerance: float = DEFAULT_SLAB_TOLERANCE,
+    use_periodicity: bool = True,
+    assume_jointed: bool = False,
+    estimator: str = DEFAULT_ESTIMATOR,
+    pattern: Any = None,
+    cracks: bool = True,
+    depth: int = 0,
+) -> JointDetection:
+    """:func:`find_joints` at a depth of the segmentation of the profile into layouts."""
     y = _as_elevation(elevation)
     dx = check_spacing(spacing)
     t_hi = _positive(threshold, "threshold", "")
@@ -352,6 +390,15 @@ def find_joints(
         strong_threshold=t_strong,
         layout=layout_doc,
     )
+    if (jointed and not assume_jointed and use_periodicity and pat is not None and not given
+            and pattern is None and depth < MAX_LAYOUT_DEPTH and pos.size
+            and layout_doc is not None):
+        sub_options = dict(threshold=threshold, assist_threshold=assist_threshold,
+                           exclusion=exclusion, window=window, min_spacing=min_spacing,
+                           slab_tolerance=slab_tolerance, estimator=estimator, cracks=cracks)
+        pos, origin, sections = _segment(y, dx, pos, origin, strong * dx, pat, tol, span,
+                                         layout_doc, sub_options, depth)
+        layout_doc["sections"] = sections
     return JointDetection(pos, length if jointed else (length if given else None), evidence,
                           sig.noise, [str(o) for o in origin])
 
@@ -691,3 +738,115 @@ def _layout_stage(
         "n_cracks": n_cracks,
     }
     return all_idx, org, t_eff, doc
+
+
+#: Deepest nesting of layouts found inside the stretches another layout does not explain. [-]
+MAX_LAYOUT_DEPTH = 2
+#: Least number of strong candidates in a window that another layout may explain. [-]
+MIN_FOREIGN_CANDIDATES = 6
+
+
+def _segment(
+    y: NDArray,
+    dx: float,
+    pos: NDArray,
+    origin: NDArray,
+    xs: NDArray,
+    pat: Pattern,
+    tol: float,
+    span: float,
+    layout_doc: dict[str, Any],
+    options: dict[str, Any],
+    depth: int,
+) -> tuple[NDArray, NDArray, list[dict[str, Any]]]:
+    """Stretches of the profile with a layout of their own (a new section, approach slabs).
+
+    Windows of ``max(10 periods, 80 m)``, a quarter window apart, in which at least
+    ``MIN_FOREIGN_CANDIDATES`` strong candidates lie and fewer than half of them are within
+    ``2 tol`` of a joint of the layout found are *foreign*; each run of foreign windows is
+    surveyed on its own (:func:`find_joints` of that stretch), and its joints replace the
+    layout's there.  A stretch found not jointed keeps only the joints detected in it (the
+    layout's predicted joints are dropped: the layout does not hold there).
+
+    Returns
+    -------
+    positions, origin : ndarray
+        The joints with the stretches' own, ascending. [m]
+    sections : list of dict
+        ``start_m``, ``end_m`` and the layout of each part, in order. [m]
+    """
+    lay = np.sort(pos[origin != "crack"])
+    if lay.size == 0 or xs.size == 0:
+        return pos, origin, []
+    j = np.clip(np.searchsorted(lay, xs), 1, max(lay.size - 1, 1))
+    dist = np.minimum(np.abs(xs - lay[np.minimum(j, lay.size - 1)]), np.abs(xs - lay[j - 1]))
+    explained = dist <= 2 * tol
+    width = max(10.0 * pat.period, 80.0)
+    step = width / 4.0
+    starts = np.arange(0.0, max(span - 0.5 * width, 0.0) + step, step)
+    lo = np.searchsorted(xs, starts)
+    hi = np.searchsorted(xs, starts + width)
+    cum = np.concatenate([[0], np.cumsum(explained)])
+    n_s = hi - lo
+    n_e = cum[hi] - cum[lo]
+    foreign = (n_s >= MIN_FOREIGN_CANDIDATES) & (n_e < 0.5 * n_s)
+    regions: list[list[float]] = []
+    for k in np.flatnonzero(foreign):
+        a, b = float(starts[k]), float(min(starts[k] + width, span))
+        if regions and a <= regions[-1][1]:
+            regions[-1][1] = b
+        else:
+            regions.append([a, b])
+    main = {"start_m": 0.0, "end_m": float(span), **{k: layout_doc[k] for k in
+            ("description", "spacings_m", "period_m", "uniform") if k in layout_doc}}
+    if not regions:
+        return pos, origin, [main]
+    keep = np.ones(pos.size, dtype=bool)
+    add_pos: list[NDArray] = []
+    add_org: list[NDArray] = []
+    sections: list[dict[str, Any]] = []
+    prev = 0.0
+    for a, b in regions:
+        ia, ib = int(np.floor(a / dx)), min(int(np.ceil(b / dx)), y.size - 1)
+        if ib - ia < 16:
+            continue
+        inside = (pos >= ia * dx) & (pos <= ib * dx)
+        try:
+            sub = _find_joints(y[ia : ib + 1], dx, depth=depth + 1, **options)
+        except InputError:
+            continue
+        if prev < a:
+            sections.append({**main, "start_m": prev, "end_m": a})
+        if sub.evidence.jointed and sub.positions.size:
+            keep &= ~inside
+            add_pos.append(sub.positions + ia * dx)
+            add_org.append(np.asarray(sub.origin, dtype=object))
+            sub_lay = sub.evidence.layout or {}
+            if sub_lay.get("sections"):  # the stretch's own parts, nested
+                sections += [{**s, "start_m": a + s["start_m"], "end_m": a + s["end_m"]}
+                             for s in sub_lay["sections"]]
+            else:
+                sections.append({"start_m": a, "end_m": b, **{k: sub_lay[k] for k in
+                                 ("description", "spacings_m", "period_m", "uniform")
+                                 if k in sub_lay}})
+        else:
+            keep &= ~(inside & (origin == "predicted"))
+            sections.append({"start_m": a, "end_m": b, "description": "no layout found",
+                             "spacings_m": None, "period_m": None, "uniform": None})
+        prev = b
+    if prev < span:
+        sections.append({**main, "start_m": prev, "end_m": float(span)})
+    pos = np.concatenate([pos[keep]] + add_pos)
+    origin = np.concatenate([origin[keep]] + add_org)
+    order = np.argsort(pos, kind="stable")
+    pos, origin = pos[order], origin[order]
+    # one joint per min-spacing at the seams: a detected one over a predicted one
+    if pos.size > 1:
+        close = np.flatnonzero(np.diff(pos) < 0.5 * options["min_spacing"])
+        drop = np.zeros(pos.size, dtype=bool)
+        for k in close:
+            if drop[k] or drop[k + 1]:
+                continue
+            drop[k + 1 if origin[k + 1] == "predicted" or origin[k] != "predicted" else k] = True
+        pos, origin = pos[~drop], origin[~drop]
+    return pos, origin, sections
