@@ -19,6 +19,7 @@ from ._common import (
     DEFAULT_SLAB_TOLERANCE,
     DEFAULT_THRESHOLD,
     DEFAULT_WINDOW,
+    SLAB_LENGTH_RANGE,
     _as_elevation,
     _positive,
 )
@@ -245,6 +246,24 @@ def _find_joints(
             return None, nan, nan, nan, nan
         tc = _spacing_tolerance(xc, lc, tol_frac, dx)
         fc, f0c, zc = periodicity(xc, lc, tc, span)
+        if slab_length is None:
+            # sparse detections (rough profiles) make the comb's estimate a multiple of the
+            # slab length by chance: of the length and its fractions 1/2 .. 1/6, the one whose
+            # gaps fit it best against chance (the largest z)
+            # (each over the same reach, 3 estimated lengths)
+            best_k, best_z = 1, zc
+            for k in range(2, 7):
+                lk = lc / k
+                if lk < max(SLAB_LENGTH_RANGE[0], min_sp):
+                    break
+                tk = _spacing_tolerance(xc, lk, tol_frac, dx)
+                zk = periodicity(xc, lk, tk, span, k_max=3 * k)[2]
+                if np.isfinite(zk) and (not np.isfinite(best_z) or zk > best_z):
+                    best_k, best_z = k, zk
+            if best_k > 1:
+                lc = lc / best_k
+                tc = _spacing_tolerance(xc, lc, tol_frac, dx)
+                fc, f0c, zc = periodicity(xc, lc, tc, span)
         return lc, tc, fc, f0c, zc
 
     # the profile's own tails decide which candidates are strong: the level (threshold times
@@ -643,9 +662,13 @@ def _layout_stage(
     (:func:`fill_layout`), each placed on its most likely sample (:func:`snap_predicted`) and
     counted as detected when its score there reaches the assist threshold (raised, as for the
     uniform grid, until the profile's own local maxima off the layout would give fewer than
-    ``ASSIST_FALSE_RATE`` false joints per window).  With ``cracks``, strong step candidates
-    at least ``min_sp`` from every joint, with no strong step of the opposite sign within 3 m
-    (a patch or a pothole) and not a groove (``z_dip^2 <= S / 2``), are faulted cracks.
+    ``ASSIST_FALSE_RATE`` false joints per window).  With ``cracks``, step candidates at least
+    ``min_sp`` from every joint, with no strong step of the opposite sign within 3 m (a patch
+    or a pothole) and not a groove (``z_dip^2 <= S / 2``), are faulted cracks when
+    ``sqrt(S)`` reaches the strong level.  (Heavy-tailed roughness has steps of its own
+    between the joints that one wheel path cannot tell from cracks; with two wheel paths
+    :func:`~jointride.profiles.faults.survey_wheel_paths` keeps only the cracks that step in
+    both.)
 
     Returns
     -------

@@ -322,15 +322,16 @@ class JointEvidence:
         }
 
 
-def _gap_fit(d: NDArray, length: float, tol: float) -> NDArray:
-    """Whether each gap is within ``tol * sqrt(k)`` of ``k`` slab lengths, k in 1..3."""
+def _gap_fit(d: NDArray, length: float, tol: float, k_max: int = GRID_MULTIPLES[-1]) -> NDArray:
+    """Whether each gap is within ``tol * sqrt(k)`` of ``k`` slab lengths, k in 1..k_max."""
     k = np.round(d / length)
-    ok = (k >= GRID_MULTIPLES[0]) & (k <= GRID_MULTIPLES[-1])
+    ok = (k >= GRID_MULTIPLES[0]) & (k <= k_max)
     return np.asarray(ok & (np.abs(d - k * length) <= tol * np.sqrt(np.maximum(k, 1))))
 
 
 def periodicity(
-    positions: ArrayLike, length: float, tolerance: float, span: float
+    positions: ArrayLike, length: float, tolerance: float, span: float,
+    k_max: int = GRID_MULTIPLES[-1],
 ) -> tuple[float, float, float]:
     """How well joint candidates fit a slab length, against chance.
 
@@ -353,6 +354,9 @@ def periodicity(
         Half-width of the window about one slab length. [m]
     span : float
         Length of profile the candidates were sought in. [m]
+    k_max : int
+        Largest multiple of the slab length a gap may span (3; larger to compare a length
+        with its multiples over the same reach). [-]
 
     Returns
     -------
@@ -363,10 +367,10 @@ def periodicity(
     if p.size < 2 or span <= 0:
         return float("nan"), float("nan"), float("nan")
     d = np.diff(p)
-    f = float(_gap_fit(d, length, tolerance).mean())
+    f = float(_gap_fit(d, length, tolerance, k_max).mean())
     lam = p.size / span
     f0 = 0.0
-    for k in GRID_MULTIPLES:
+    for k in range(GRID_MULTIPLES[0], k_max + 1):
         t = tolerance * np.sqrt(k)
         f0 += float(np.exp(-lam * max(k * length - t, 0.0)) - np.exp(-lam * (k * length + t)))
     f0 = min(max(f0, 1e-6), 1 - 1e-6)

@@ -115,6 +115,75 @@ def skew_offset(first: FaultSurvey, second: FaultSurvey) -> float:
     return float(np.median(xb[ib] - xa[ia]))
 
 
+#: Largest distance between the two wheel paths' positions of one joint whose positions
+#: disagree (beyond PAIR_TOLERANCE): the widest window about a predicted joint. [m]
+CONFLICT_WINDOW = 0.6
+
+
+def _reconcile(
+    xs: dict[str, NDArray],
+    orgs: dict[str, list[str]],
+    ys: dict[str, NDArray],
+    names: tuple[str, str],
+    off: float,
+    dx: float,
+    e: float,
+    w: float,
+    est: str,
+    tr: float,
+    noise: dict[str, tuple[float, float] | None],
+) -> int:
+    """One position for a joint whose two wheel paths put it in different places.
+
+    Joints of the two paths not paired within ``PAIR_TOLERANCE`` but within
+    ``CONFLICT_WINDOW`` of each other (after the skew) are one joint placed twice: by a
+    roughness step near it in one path, or by the layout's prediction.  The saw cut is where
+    both paths step: of the two positions, the one with the larger ``min(|f_a|, |f_b|)`` (the
+    faults measured there in both paths) is taken by both (the moved one's origin becomes
+    ``"paired"``).  Cracks are left alone.  ``xs`` and ``orgs`` are updated in place.
+
+    Returns
+    -------
+    int
+        Joints moved.
+    """
+    na, nb = names
+    xa, xb = xs[na], xs[nb]
+    oa, ob = orgs[na], orgs[nb]
+    ja = np.array([o != "crack" for o in oa], dtype=bool)
+    jb = np.array([o != "crack" for o in ob], dtype=bool)
+    ia, ib = pair_joints(xa, xb, off, PAIR_TOLERANCE)
+    free_a = ja.copy()
+    free_a[ia] = False
+    free_b = jb.copy()
+    free_b[ib] = False
+    ua, ub = np.flatnonzero(free_a), np.flatnonzero(free_b)
+    ca, cb = pair_joints(xa[ua], xb[ub], off, CONFLICT_WINDOW)
+    if ca.size == 0:
+        return 0
+    ia2, ib2 = ua[ca], ub[cb]
+    pa = xa[ia2]            # A's position, in A's frame
+    pb = xb[ib2] - off      # B's position, in A's frame
+    both = np.concatenate([pa, pb])
+    fa = _measure(ys[na], dx, both, e, w, est, tr, noise[na])[0]
+    fb = _measure(ys[nb], dx, both + off, e, w, est, tr, noise[nb])[0]
+    crit = np.minimum(np.abs(np.nan_to_num(fa)), np.abs(np.nan_to_num(fb)))
+    k = ia2.size
+    take_b = crit[k:] > crit[:k]
+    for n_, i, j, use_b in zip(range(k), ia2, ib2, take_b, strict=True):
+        if use_b:
+            xa[i] = pb[n_]
+            oa[i] = "paired"
+        else:
+            xb[j] = pa[n_] + off
+            ob[j] = "paired"
+    for name, x, o in ((na, xa, oa), (nb, xb, ob)):
+        order = np.argsort(x, kind="stable")
+        xs[name] = x[order]
+        orgs[name] = [o[i] for i in order]
+    return int(k)
+
+
 def _recover(
     target: FaultSurvey, other: FaultSurvey, offset: float, x_max: float, edge: float
 ) -> tuple[NDArray, list[str]]:
@@ -124,6 +193,15 @@ def _recover(
     offset) when one lies within ``PAIR_TOLERANCE``; a detected joint of the other path with no
     joint of the target within the tolerance is added.  Both get origin ``"paired"``.
     """
+    if not target.jointed:
+        # the other path's layout: its detected joints paired, its predicted ones predicted
+        keep = np.array([o in ("detected", "paired", "predicted") for o in other.origins],
+                        dtype=bool)
+        x = np.asarray(other.joints, dtype=float)[keep] - offset
+        org = ["predicted" if o == "predicted" else "paired"
+               for o, k in zip(other.origins, keep, strict=True) if k]
+        inside = (x >= edge) & (x <= x_max - edge)
+        return x[inside], [o for o, i in zip(org, inside, strict=True) if i]
     x = np.asarray(target.joints, dtype=float).copy()
     org = list(target.origins)
     det_other = np.array([o == "detected" for o in other.origins], dtype=bool)
@@ -152,6 +230,83 @@ def _recover(
     return x[order], [org[i] for i in order]
 
 
+#: A crack seen in one wheel path is confirmed by a step of the same sign in the other of at
+#: least this fraction of its fault and at least CRACK_CONFIRM_MIN. [-]
+CRACK_CONFIRM_FRACTION = 0.5
+#: Least step in the other wheel path that confirms a crack. [m]
+CRACK_CONFIRM_MIN = 0.0005
+
+
+def _confirm_cracks(
+    rec: dict[str, tuple[NDArray, list[str]]],
+    meas: dict[str, tuple[NDArray, list[str], NDArray]],
+    ys: dict[str, NDArray],
+    names: tuple[str, str],
+    off: float,
+    dx: float,
+    e: float,
+    w: float,
+    est: str,
+    tr: float,
+    noise: dict[str, tuple[float, float] | None],
+) -> dict[str, int]:
+    """Keep the cracks that step in both wheel paths; add them where the other path missed them.
+
+    A transverse crack crosses the lane like a joint; a step of heavy-tailed roughness lies in
+    one wheel path only.  A crack of one path is confirmed by a crack of the other within
+    ``PAIR_TOLERANCE`` of the skew-corrected position, or by a measured step there of the same
+    sign and at least ``CRACK_CONFIRM_FRACTION`` of its fault (and ``CRACK_CONFIRM_MIN``); a
+    confirmed crack missing in the other path is added there (origin ``"crack"``), an
+    unconfirmed one is dropped.  ``rec`` and ``meas`` are updated in place.
+
+    Returns
+    -------
+    dict of str to int
+        Cracks dropped per path.
+    """
+    na, nb = names
+    dropped = {na: 0, nb: 0}
+    adds: dict[str, list[float]] = {na: [], nb: []}
+    keep: dict[str, NDArray] = {}
+    for me, them, shift in ((na, nb, off), (nb, na, -off)):
+        x, org = rec[me]
+        f = meas[me][0]
+        is_c = np.array([o == "crack" for o in org], dtype=bool)
+        ok = np.ones(x.size, dtype=bool)
+        if is_c.any():
+            xt, ot = rec[them]
+            tc = np.array([o == "crack" for o in ot], dtype=bool)
+            ci = np.flatnonzero(is_c)
+            ia, _ = pair_joints(x[ci], xt[tc], shift, PAIR_TOLERANCE)
+            paired = np.zeros(ci.size, dtype=bool)
+            paired[ia] = True
+            rest = ci[~paired]
+            if rest.size:
+                ft, _, _ = _measure(ys[them], dx, x[rest] + shift, e, w, est, tr, noise[them])
+                conf = (np.isfinite(ft) & (np.sign(ft) == np.sign(f[rest]))
+                        & (np.abs(ft) >= np.maximum(CRACK_CONFIRM_FRACTION * np.abs(f[rest]),
+                                                    CRACK_CONFIRM_MIN)))
+                ok[rest[~conf]] = False
+                # confirmed and not a joint of the other path already
+                for xi in x[rest[conf]] + shift:
+                    if xt.size == 0 or np.min(np.abs(xt - xi)) > PAIR_TOLERANCE:
+                        adds[them].append(float(xi))
+        keep[me] = ok
+        dropped[me] = int((~ok).sum())
+    for me in (na, nb):
+        x, org = rec[me]
+        ok = keep[me]
+        x2 = np.concatenate([x[ok], np.asarray(adds[me], dtype=float)])
+        org2 = [o for o, k in zip(org, ok, strict=True) if k] + ["crack"] * len(adds[me])
+        order = np.argsort(x2, kind="stable")
+        x2 = x2[order]
+        org2 = [org2[i] for i in order]
+        rec[me] = (x2, org2)
+        if adds[me] or not ok.all():
+            meas[me] = _measure(ys[me], dx, x2, e, w, est, tr, noise[me])
+    return dropped
+
+
 def survey_wheel_paths(
     elevations: Mapping[str, ArrayLike],
     spacing: float,
@@ -167,7 +322,8 @@ def survey_wheel_paths(
     it only predicted, and every joint detected in the other path that it missed, is measured
     at the other path's position shifted by the skew (origin and flag ``"paired"``; the saw cut
     is where the other wheel path saw its step).  A path found not jointed takes the other's
-    joints.  Each survey's ``pairing`` says what was done; ``pair_offsets`` gives, per joint, the
+    joints.  A crack is kept only where it steps in both wheel paths (:func:`_confirm_cracks`).
+    Each survey's ``pairing`` says what was done; ``pair_offsets`` gives, per joint, the
     position of its pair in the other path minus its own (NaN when unpaired).
 
     Parameters
@@ -214,21 +370,45 @@ def survey_wheel_paths(
         return out
     if not np.isfinite(off):
         off = 0.0
+    n_moved = 0
+    if sa.jointed and sb.jointed:
+        xs = {na: sa.joints.copy(), nb: sb.joints.copy()}
+        orgs = {na: sa.origins, nb: sb.origins}
+        n_moved = _reconcile(xs, orgs, ys, (na, nb), off, dx, e, w, est, tr,
+                             {na: sa.noise, nb: sb.noise})
+        sa = replace(sa, joints=xs[na], origin=orgs[na])
+        sb = replace(sb, joints=xs[nb], origin=orgs[nb])
+    rec = {na: _recover(sa, sb, off, sa.length, e + w),
+           nb: _recover(sb, sa, -off, sb.length, e + w)}
+    meas = {k: _measure(ys[k], dx, rec[k][0], e, w, est, tr, s.noise)
+            for k, s in ((na, sa), (nb, sb))}
+    n_dropped = _confirm_cracks(rec, meas, ys, (na, nb), off, dx, e, w, est, tr,
+                                {na: sa.noise, nb: sb.noise})
     new: dict[str, FaultSurvey] = {}
     for name, target, other, shift in ((na, sa, sb, off), (nb, sb, sa, -off)):
-        x, org = _recover(target, other, shift, target.length, e + w)
+        x, org = rec[name]
+        faults, flags, used = meas[name]
         n_rec = sum(o == "paired" for o in org)
-        faults, flags, used = _measure(ys[name], dx, x, e, w, est, tr, target.noise)
         flags = _origin_flags(flags, org)
         pairing = {
             "other_wheel_path": nb if name == na else na,
             "skew_offset_m": float(shift),
             "n_paired": 0,
             "n_recovered": int(n_rec),
+            "n_cracks_unconfirmed_dropped": int(n_dropped[name]),
+            "n_conflicts_resolved": int(n_moved),
             "layout_from_other_path": bool(not target.jointed),
         }
+        evidence, slab = target.evidence, target.slab_length
+        if not target.jointed and evidence is not None and other.evidence is not None:
+            evidence = replace(evidence, jointed=True, layout=other.evidence.layout,
+                               reason=(f"jointed, by the layout of the other wheel path "
+                                       f"({pairing['other_wheel_path']}): "
+                                       f"{other.evidence.reason}; this path alone: "
+                                       f"{evidence.reason}"))
+            slab = other.slab_length
         new[name] = replace(target, joints=x, faults=faults, flags=flags, exclusions=used,
-                            origin=org, pairing=pairing)
+                            origin=org, pairing=pairing, evidence=evidence, slab_length=slab)
     # per-joint offsets to the pair in the other path, after recovery
     a, b = new[na], new[nb]
     ia, ib = pair_joints(a.joints, b.joints, off, PAIR_TOLERANCE)
