@@ -205,7 +205,8 @@ def test_survey_stats_and_exports():
     assert d["parameters"]["exclusion_m"] == 0.02 and d["parameters"]["window_m"] == 0.30
     assert len(d["faults_m"]) == len(joints)
     fr = s.to_frame()
-    assert list(fr.columns) == ["position_m", "fault_m", "fault_mm", "flag"]
+    assert list(fr.columns) == ["position_m", "fault_m", "fault_mm", "flag", "origin",
+                                "skew_offset_m"]
     np.testing.assert_allclose(fr["fault_mm"], 2.0, atol=1e-6)
 
 
@@ -660,9 +661,19 @@ def test_mid_slab_cracks_in_every_slab_stay_off_the_joint_grid():
         y[np.abs(x - c) < 0.004] -= 3e-3
     s = fault_survey(y, dx)
     assert s.jointed
-    near_crack = np.min(np.abs(s.joints[:, None] - cracks[None, :]), axis=1) < 0.5
+    is_crack = np.array([o == "crack" for o in s.origins])
+    joints = s.joints[~is_crack]
+    near_crack = np.min(np.abs(joints[:, None] - cracks[None, :]), axis=1) < 0.5
     assert near_crack.sum() <= 2  # chance: a weak joint window next to nothing else
-    pairs = _match(syn.joints, s.joints)
+    # the cracks themselves are measured and flagged (AASHTO R 36: "a transverse joint or
+    # crack"): nearly every 1.5 mm crack, with its fault
+    listed = _match(cracks, s.joints[is_crack])
+    assert len(listed) >= 0.9 * len(cracks)
+    fc = s.faults[is_crack][[b for _, b in listed]]
+    assert np.median(np.abs(fc - 1.5e-3)) < 0.3e-3
+    assert all(s.flags[i] == "crack" for i in np.flatnonzero(is_crack)
+               if np.isfinite(s.faults[i]))
+    pairs = _match(syn.joints, joints)
     hit = np.zeros(len(syn.joints), bool)
     hit[[p[0] for p in pairs]] = True
     assert hit[np.abs(syn.faults) >= 1e-3].mean() >= 0.93

@@ -19,7 +19,6 @@ from ._common import (
     DEFAULT_SLAB_TOLERANCE,
     DEFAULT_THRESHOLD,
     DEFAULT_WINDOW,
-    SLAB_LENGTH_RANGE,
     _as_elevation,
     _positive,
 )
@@ -246,24 +245,6 @@ def _find_joints(
             return None, nan, nan, nan, nan
         tc = _spacing_tolerance(xc, lc, tol_frac, dx)
         fc, f0c, zc = periodicity(xc, lc, tc, span)
-        if slab_length is None:
-            # sparse detections (rough profiles) make the comb's estimate a multiple of the
-            # slab length by chance: of the length and its fractions 1/2 .. 1/6, the one whose
-            # gaps fit it best against chance (the largest z)
-            # (each over the same reach, 3 estimated lengths)
-            best_k, best_z = 1, zc
-            for k in range(2, 7):
-                lk = lc / k
-                if lk < max(SLAB_LENGTH_RANGE[0], min_sp):
-                    break
-                tk = _spacing_tolerance(xc, lk, tol_frac, dx)
-                zk = periodicity(xc, lk, tk, span, k_max=3 * k)[2]
-                if np.isfinite(zk) and (not np.isfinite(best_z) or zk > best_z):
-                    best_k, best_z = k, zk
-            if best_k > 1:
-                lc = lc / best_k
-                tc = _spacing_tolerance(xc, lc, tol_frac, dx)
-                fc, f0c, zc = periodicity(xc, lc, tc, span)
         return lc, tc, fc, f0c, zc
 
     # the profile's own tails decide which candidates are strong: the level (threshold times
@@ -663,8 +644,9 @@ def _layout_stage(
     counted as detected when its score there reaches the assist threshold (raised, as for the
     uniform grid, until the profile's own local maxima off the layout would give fewer than
     ``ASSIST_FALSE_RATE`` false joints per window).  With ``cracks``, step candidates at least
-    ``min_sp`` from every joint, with no strong step of the opposite sign within 3 m (a patch
-    or a pothole) and not a groove (``z_dip^2 <= S / 2``), are faulted cracks when
+    ``min_sp`` from every joint, with no other such step of the opposite sign within 3 m (a
+    patch or a pothole) and a step of their own (``S - z_dip^2 >= assist_threshold^2``, not only
+    the dip of a spike), are faulted cracks when
     ``sqrt(S)`` reaches the strong level.  (Heavy-tailed roughness has steps of its own
     between the joints that one wheel path cannot tell from cracks; with two wheel paths
     :func:`~jointride.profiles.faults.survey_wheel_paths` keeps only the cracks that step in
@@ -716,7 +698,9 @@ def _layout_stage(
         n_allowed = int(np.floor(ASSIST_FALSE_RATE * off_len / (2 * tol)))
         t_eff = float(min(max(t_lo, speaks[n_allowed]), t_hi)) if speaks.size > n_allowed \
             else t_lo
-    ip = snap_predicted(score, dx, pred, tol, max(tol / 2.0, 2 * dx))
+    # the prior spread of a saw cut about its prediction: the anchors' spread that set the
+    # tolerance (3.5 robust SDs plus two samples, see _spacing_tolerance)
+    ip = snap_predicted(score, dx, pred, tol, max((tol - 2 * dx) / 3.5, 0.5 * dx))
     det = np.nan_to_num(score[ip], nan=0.0) >= t_eff**2
     all_idx = np.concatenate([idx, ip])
     org = np.concatenate([np.full(idx.size, "detected", dtype=object),
@@ -734,16 +718,18 @@ def _layout_stage(
         j = np.clip(np.searchsorted(xj, xs), 1, xj.size - 1)
         dist = np.minimum(np.abs(xs - xj[j]), np.abs(xs - xj[j - 1]))
         zd = np.nan_to_num(sig.z_dip[strong], nan=0.0)
-        step_like = zd**2 <= 0.5 * score[strong]
+        step_like = score[strong] - zd**2 >= t_lo**2  # a step, not only a dip (a spike)
         inside = (xs > xj[0]) & (xs < xj[-1])
         sign = np.sign(sig.step[strong])
+        off_layout = dist >= min_sp
         lone = np.ones(strong.size, dtype=bool)
-        for k in range(strong.size):
-            near = np.abs(xs - xs[k]) <= 3.0
+        for k in np.flatnonzero(off_layout):
+            # a patch or a pothole: two steps of opposite sign off the layout, close together
+            near = off_layout & (np.abs(xs - xs[k]) <= 3.0)
             near[k] = False
             if np.any(near & (sign == -sign[k])):
                 lone[k] = False
-        is_crack = (dist >= min_sp) & step_like & inside & lone
+        is_crack = off_layout & step_like & inside & lone
         if is_crack.any():
             all_idx = np.concatenate([all_idx, strong[is_crack]])
             org = np.concatenate([org, np.full(int(is_crack.sum()), "crack", dtype=object)])

@@ -185,6 +185,29 @@ def estimate_slab_length(
     best = comb[pk].max()
     first = pk[comb[pk] >= 0.8 * best][0]
     est = float(lags[first] * resolution)
+    if not refine_pairs:
+        # few detections (rough profiles) make the comb's estimate a multiple of the slab
+        # length by chance: of the estimate and its fractions 1/2 .. 1/6, the one whose
+        # consecutive gaps fit it best against chance (the largest z of periodicity, each over
+        # the same reach of three estimates).
+        # A fraction is taken only when the joints fill its grid evenly: counted along the
+        # profile in steps of the fraction, the candidates fall in the k classes of the
+        # estimate's grid about equally (the least at least half the most); mid-slab cracks at
+        # the same place in many slabs fill one class of the half grid, not two.
+        best_k, best_z = 1, -np.inf
+        for k in range(1, 7):
+            lk = est / k
+            if lk < lo:
+                break
+            if k > 1:
+                steps = np.concatenate([[0], np.cumsum(np.round(np.diff(p) / lk))]).astype(int)
+                classes = np.bincount(steps % k, minlength=k)
+                if classes.min() < 0.5 * classes.max():
+                    continue
+            zk = periodicity(p, lk, max(0.15, 0.05 * lk), span, k_max=3 * k)[2]
+            if np.isfinite(zk) and zk > best_z:
+                best_k, best_z = k, zk
+        est /= best_k
     if refine_pairs:
         # a repeating pattern: the distances from each joint to the joints about one period on
         dd = []
