@@ -84,6 +84,30 @@ class Quantity(click.ParamType):
                 self.fail(str(exc), param, ctx)
         return float(si)
 
+class QuantityList(click.ParamType):
+    """click parameter type for comma-separated values with units, converted to SI.
+
+    Each value is checked as :class:`Quantity` would (``limits``); e.g. a repeating joint
+    pattern ``12ft,13ft,19ft,18ft`` -> ``(3.6576, 3.9624, 5.7912, 5.4864)``. [SI]
+    """
+
+    def __init__(self, kind: str, limits: Any = None, max_items: int = 8) -> None:
+        self.item = Quantity(kind, limits=limits)
+        self.name = f"{kind} list"
+        self.max_items = max_items
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[float, ...]:
+        if isinstance(value, tuple):
+            return value
+        parts = [v.strip() for v in str(value).split(",")]
+        if not parts or any(not v for v in parts):
+            self.fail(f"{value!r}: expected comma-separated values with units, e.g. "
+                      "12ft,13ft,19ft,18ft", param, ctx)
+        if len(parts) > self.max_items:
+            self.fail(f"{value!r}: expected at most {self.max_items} values", param, ctx)
+        return tuple(self.item.convert(v, param, ctx) for v in parts)
+
+
 class Number(click.ParamType):
     """click parameter type for a plain number (PSI, Eq. 10's slope, a jerk in m/s^3).
 

@@ -31,7 +31,7 @@ from ..batch import EXIT_STATUS_HELP
 from ..checks import RANGES
 from ..errors import InputError
 from ..units import us_key
-from .options import Quantity
+from .options import Quantity, QuantityList
 from .reports import report_options
 
 #: Distance and IRI unit and factor of the text reports, from the one suffix table.
@@ -818,7 +818,9 @@ def record_job(command: str, params: dict[str, Any], cwd: str | None = None,
     if command == "faults":
         return FaultsJob(**common, slab_length=p["slab_length"], channels=tuple(p["channels"]),
                          model=p["model"], contact_length=p["contact_length"],
-                         section_length=p["section_length"], assume_jointed=p["assume_jointed"])
+                         section_length=p["section_length"], assume_jointed=p["assume_jointed"],
+                         pattern=p.get("pattern"), cracks=p.get("cracks", True),
+                         section_cracks=p.get("section_cracks", True), pair=p.get("pair", True))
     raise InputError(f"command={command!r}: expected 'iri' or 'faults'")
 
 
@@ -1025,6 +1027,7 @@ def _fault_text(path: str, per: dict[str, dict[str, Any]], units: str) -> list[s
         ev = d.get("joint_evidence") or {}
         if ev.get("reason"):
             lines.append(f"    {_verdict(ev, units)}")
+        lines.extend(_layout_text(d, units))
         src = d.get("slab_length_source", "")
         if src.startswith("given"):
             lines.append("    (slab length as given by --slab-length, used as a detection hint)")
@@ -1041,8 +1044,34 @@ def _fault_text(path: str, per: dict[str, dict[str, Any]], units: str) -> list[s
     return lines
 
 
+def _layout_text(d: dict[str, Any], units: str) -> list[str]:
+    """The layout found, how the joints were found, and the skew, in words and ``units``."""
+    lines = []
+    lay = d.get("layout") or {}
+    for sec in lay.get("sections") or []:
+        a, b = (sec.get("start_ft"), sec.get("end_ft")) if units == "us" else (
+            sec.get("start_m"), sec.get("end_m"))
+        u = "ft" if units == "us" else "m"
+        if a is not None and b is not None:
+            lines.append(f"    layout {a:.1f}-{b:.1f} {u}: {sec.get('description', '')}")
+    if not lay.get("sections") and lay.get("description"):
+        lines.append(f"    layout: {lay['description']}")
+    n = {k: int(d.get(f"n_{k}", 0) or 0) for k in ("detected", "predicted", "paired", "crack")}
+    if any(n.values()):
+        lines.append(f"    {n['detected']} joints detected, {n['paired']} from the other wheel "
+                     f"path, {n['predicted']} predicted by the layout (step too small to "
+                     f"detect, measured there), {n['crack']} faulted cracks")
+    pr = d.get("pairing") or {}
+    skew = pr.get("skew_offset_ft") if units == "us" else pr.get("skew_offset_m")
+    if skew is not None:
+        u = "ft" if units == "us" else "m"
+        lines.append(f"    skew: {pr.get('other_wheel_path', 'the other path')} meets each joint "
+                     f"{skew:+.2f} {u} from here ({pr.get('n_paired', 0)} joints paired)")
+    return lines
+
+
 def _sections(profile: Any, names: list[str], surveys: dict[str, Any],
-              section_length: float) -> Any:
+              section_length: float, include_cracks: bool = True) -> Any:
     """Section faulting of the wheel paths among ``names`` (:mod:`jointride.profiles.sections`)."""
     from ..profiles.reports import wheel_paths
     from ..profiles.sections import section_faulting
@@ -1051,7 +1080,7 @@ def _sections(profile: Any, names: list[str], surveys: dict[str, Any],
     paths = [wp[0], wp[1]] if wp else names[:1]
     return section_faulting({n: profile.channel(n) for n in paths}, profile.spacing,
                             {n: surveys[n] for n in paths if n in surveys}, section_length,
-                            start=profile.start)
+                            start=profile.start, include_cracks=include_cracks)
 
 
 def _dataset_csv(csv_out: str, dataset: str) -> str:
@@ -1136,6 +1165,35 @@ def _section_text(sec: dict[str, Any], units: str) -> list[str]:
     default=False,
     help="List joints without first deciding whether the profile is a jointed pavement.",
 )
+@click.option(
+    "--pattern",
+    type=QuantityList("length", limits=RANGES["slab_length"]),
+    default=None,
+    help="Repeating slab lengths in order, with units, e.g. 12ft,13ft,19ft,18ft: detection is "
+    "constrained to that layout [default: found from the data, uniform or a pattern].",
+)
+@click.option(
+    "--cracks/--no-cracks",
+    default=True,
+    show_default=True,
+    help="Also measure faulted transverse cracks between the joints (flag 'crack'; with two "
+    "wheel paths only cracks that step in both).",
+)
+@click.option(
+    "--section-faults",
+    type=click.Choice(["joints+cracks", "joints"]),
+    default="joints+cracks",
+    show_default=True,
+    help="What the 23 CFR 490 section faulting averages: joints and faulted cracks (as "
+    "AASHTO R 36 measures faulting 'across a transverse joint or crack'), or joints only.",
+)
+@click.option(
+    "--pair/--no-pair",
+    default=True,
+    show_default=True,
+    help="Pair the joints of the two wheel paths (skew; joints one path misses measured at "
+    "the other's position).",
+)
 @batch_options
 @report_options()
 def faults_command(
@@ -1157,6 +1215,10 @@ def faults_command(
     quiet: bool,
     section_length: float | None,
     assume_jointed: bool,
+    pattern: tuple[float, ...] | None = None,
+    cracks: bool = True,
+    section_faults: str = "joints+cracks",
+    pair: bool = True,
     xlsx: str | None = None,
     pdf: str | None = None,
 ) -> None:
@@ -1178,6 +1240,8 @@ def faults_command(
         contact_length=contact_length,
         section_length=section_length,
         assume_jointed=assume_jointed,
+        pattern=pattern, cracks=cracks, section_cracks=section_faults == "joints+cracks",
+        pair=pair,
         xlsx=xlsx, pdf=pdf,
     )
 
@@ -1201,6 +1265,15 @@ class FaultsJob:
         Also the 23 CFR 490 section table (:mod:`jointride.profiles.sections`).
     assume_jointed : bool
         List joints without first deciding whether the profile is jointed.
+    pattern : tuple of float or None
+        Repeating slab lengths when the layout is known. [m]
+    cracks : bool
+        Also measure faulted cracks between the joints.
+    section_cracks : bool
+        The section faulting averages cracks with the joints (else joints only).
+    pair : bool
+        Pair the joints of the two wheel paths
+        (:func:`jointride.profiles.faults.survey_wheel_paths`).
     """
 
     file_units: tuple[tuple[str, str], ...]
@@ -1215,6 +1288,10 @@ class FaultsJob:
     tables: bool
     section_length: float | None = None
     assume_jointed: bool = False
+    pattern: tuple[float, ...] | None = None
+    cracks: bool = True
+    section_cracks: bool = True
+    pair: bool = True
     cwd: str | None = None
     pdf: bool = False
     #: (path, name) pairs: the name records and reports give a path (the web app's uploads).
@@ -1225,7 +1302,8 @@ class FaultsJob:
         import pandas as pd
 
         from ..batch import _type_name
-        from ..profiles.faults import fault_survey
+        from ..profiles.faults import fault_survey, survey_wheel_paths
+        from ..profiles.reports import wheel_paths
         from ..units import to_us
 
         slab_length, contact_length, model = self.slab_length, self.contact_length, self.model
@@ -1249,10 +1327,20 @@ class FaultsJob:
         frames = []
         joints_for_plot = []
         surveys: dict[str, Any] = {}
+        options = dict(slab_length=slab_length, assume_jointed=assume_jointed,
+                       pattern=self.pattern, cracks=self.cracks)
+        paired: dict[str, Any] = {}
+        wp = wheel_paths(names)
+        if self.pair and wp and not assume_jointed:
+            try:  # the two wheel paths together: pairing, skew, the joints one path misses
+                paired = survey_wheel_paths({n: profile.channel(n) for n in wp[:2]},
+                                            profile.spacing, **options)
+            except InputError:  # surveyed one at a time below, each error on its channel
+                paired = {}
         for name in names:
             try:
-                survey = fault_survey(profile.channel(name), profile.spacing,
-                                      slab_length=slab_length, assume_jointed=assume_jointed)
+                survey = paired.get(name) or fault_survey(profile.channel(name),
+                                                          profile.spacing, **options)
             except InputError as exc:  # one unusable channel does not lose the others
                 per[name] = {"channel": name, "error": f"channel {name!r}: {exc}"}
                 continue
@@ -1280,7 +1368,7 @@ class FaultsJob:
             doc["resampled"] = _resample_note(profile.metadata["resampled"])
         sec = None
         if section_length is not None:
-            sec = _sections(profile, names, surveys, section_length)
+            sec = _sections(profile, names, surveys, section_length, self.section_cracks)
             doc["sections"] = sec.to_dict()
         if self.pdf:
             try:

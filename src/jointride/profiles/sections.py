@@ -135,6 +135,8 @@ class SectionFaulting:
         Section IRI of each wheel path. [m/km]
     mri : ndarray
         Mean of the two wheel paths' IRI; NaN with one. [m/km]
+    includes_cracks : bool
+        Whether the faulting averages faulted cracks with the joints.
     wheel_paths : list of str
         Channels whose faults were pooled and whose IRI is reported.
     """
@@ -152,6 +154,7 @@ class SectionFaulting:
     iri: dict[str, NDArray]
     mri: NDArray
     wheel_paths: list[str] = field(default_factory=list)
+    includes_cracks: bool = True
 
     def __len__(self) -> int:
         return len(self.start)
@@ -209,6 +212,10 @@ class SectionFaulting:
             "section_length_m": float(self.section_length),
             "wheel_paths": list(self.wheel_paths),
             "standard": "23 CFR 490.311(b)(1), (b)(4)(iii); ratings 23 CFR 490.313(b)(1), (b)(3)",
+            "faulting_averages": ("every joint of the layout (predicted ones included) and "
+                                  "the faulted cracks" if self.includes_cracks else
+                                  "every joint of the layout (predicted ones included); "
+                                  "cracks left out"),
             "sections": self.records(),
         }
 
@@ -238,6 +245,7 @@ def section_faulting(
     section_length: float,
     *,
     start: float = 0.0,
+    include_cracks: bool = True,
 ) -> SectionFaulting:
     """Faulting, IRI and their 23 CFR 490.313 ratings per fixed section of a profile.
 
@@ -256,6 +264,12 @@ def section_faulting(
         490.309(b)(1)(i)(C)). [m]
     start : float
         Distance of the first sample. [m]
+    include_cracks : bool
+        Average the faulted cracks (origin ``"crack"``) with the joints, as AASHTO R 36
+        measures faulting "across a transverse joint or crack" (clause 1.2); else joints only.
+        Every joint of the layout counts, predicted ones (whose steps are too small to detect)
+        included: the metric is the average over *all* the joints of the section
+        (23 CFR 490.311(b)(4)(iii)).
 
     Returns
     -------
@@ -301,6 +315,9 @@ def section_faulting(
     for sv in surveys.values():
         xj = np.asarray(sv.joints, dtype=float)
         f = np.asarray(sv.faults, dtype=float)
+        if not include_cracks:
+            joint = np.array([o != "crack" for o in sv.origins], dtype=bool)
+            xj, f = xj[joint], f[joint]
         sec = np.clip(np.searchsorted(bounds, xj, side="right") - 1, 0, n_sec - 1)
         inside = (xj >= bounds[0]) & (xj <= bounds[-1])
         n_joints = np.maximum(n_joints, np.bincount(sec[inside], minlength=n_sec))
@@ -333,4 +350,5 @@ def section_faulting(
         iri=iri,
         mri=mri,
         wheel_paths=list(elevations),
+        includes_cracks=bool(include_cracks),
     )

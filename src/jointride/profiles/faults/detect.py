@@ -90,6 +90,7 @@ def find_joints(
     estimator: str = DEFAULT_ESTIMATOR,
     pattern: Any = None,
     cracks: bool = True,
+    crack_threshold: float | None = None,
 ) -> JointDetection:
     """Decide whether a profile is a jointed pavement, and find its joints.
 
@@ -149,6 +150,11 @@ def find_joints(
         5.4864)``): detection is constrained to that layout. [m]
     cracks : bool
         Also list faulted transverse cracks between the joints (flag ``"crack"``).
+    crack_threshold : float, optional
+        ``sqrt(S)`` a crack's step must reach [default: the strong candidates' level, which
+        heavy-tailed roughness raises; a lower one, e.g. ``threshold``, where the cracks are
+        confirmed otherwise, as :func:`~jointride.profiles.faults.survey_wheel_paths` does
+        across the wheel paths]. [-]
 
     Returns
     -------
@@ -169,6 +175,7 @@ def find_joints(
         estimator=estimator,
         pattern=pattern,
         cracks=cracks,
+        crack_threshold=crack_threshold,
         depth=0,
     )
 
@@ -189,6 +196,7 @@ def _find_joints(
     estimator: str = DEFAULT_ESTIMATOR,
     pattern: Any = None,
     cracks: bool = True,
+    crack_threshold: float | None = None,
     depth: int = 0,
 ) -> JointDetection:
     """:func:`find_joints` at a depth of the segmentation of the profile into layouts."""
@@ -280,10 +288,9 @@ def _find_joints(
         jointed = False
         reason = (f"no joints found: {_n_candidates(strong.size)} too few to show a "
                   f"slab length (at least {MIN_PERIODIC_GAPS + 1} needed)")
-    elif (frac < MIN_PERIODIC_FRACTION or z < MIN_PERIODICITY_Z) and not (
-            on.mean() >= 0.5 and z >= 2 * MIN_PERIODICITY_Z):
+    elif z < MIN_PERIODICITY_Z or (frac < MIN_PERIODIC_FRACTION and on.mean() < 0.5):
         # (long slabs with many faulted cracks between the joints break the consecutive gaps
-        # but leave most strong candidates on the grid: jointed when z is twice the threshold)
+        # but leave most strong candidates on the grid: jointed when at least half are on it)
         jointed = False
         reason = (f"no joints found: {100 * frac:.0f} % of the gaps between strong candidates "
                   f"fit a slab length of {length:.2f} m, against {100 * frac0:.0f} % by chance "
@@ -362,7 +369,9 @@ def _find_joints(
         if pat is not None:
             idx, origin, t_eff, layout_doc = _layout_stage(
                 idx, peaks, sig, dx, len(y), pat, tol, t_eff, t_strong, t_lo, t_hi,
-                min_sp, float(exclusion) + float(window), cracks)
+                min_sp, float(exclusion) + float(window), cracks,
+                t_strong if crack_threshold is None else _positive(crack_threshold,
+                                                                   "crack_threshold", ""))
     pos = np.empty(idx.size)
     found = origin != "predicted"
     pos[found] = _refine_positions(y, dx, idx[found], sig, e_used)
@@ -395,8 +404,10 @@ def _find_joints(
             and layout_doc is not None):
         sub_options = dict(threshold=threshold, assist_threshold=assist_threshold,
                            exclusion=exclusion, window=window, min_spacing=min_spacing,
-                           slab_tolerance=slab_tolerance, estimator=estimator, cracks=cracks)
-        pos, origin, sections = _segment(y, dx, pos, origin, strong * dx, pat, tol, span,
+                           slab_tolerance=slab_tolerance, estimator=estimator, cracks=cracks,
+                           crack_threshold=crack_threshold)
+        cands = peaks[sig.score[peaks] >= t_hi**2]  # the base threshold, not the verdict's
+        pos, origin, sections = _segment(y, dx, pos, origin, cands * dx, pat, tol, span,
                                          layout_doc, sub_options, depth)
         layout_doc["sections"] = sections
     return JointDetection(pos, length if jointed else (length if given else None), evidence,
@@ -634,6 +645,7 @@ def _layout_stage(
     min_sp: float,
     edge: float,
     cracks: bool,
+    t_crack: float,
 ) -> tuple[NDArray, NDArray, float, dict[str, Any]]:
     """Every joint of the layout: the anchors, the joints the pattern predicts, the cracks.
 
@@ -647,7 +659,7 @@ def _layout_stage(
     ``min_sp`` from every joint, with no other such step of the opposite sign within 3 m (a
     patch or a pothole) and a step of their own (``S - z_dip^2 >= assist_threshold^2``, not only
     the dip of a spike), are faulted cracks when
-    ``sqrt(S)`` reaches the strong level.  (Heavy-tailed roughness has steps of its own
+    ``sqrt(S)`` reaches ``t_crack``.  (Heavy-tailed roughness has steps of its own
     between the joints that one wheel path cannot tell from cracks; with two wheel paths
     :func:`~jointride.profiles.faults.survey_wheel_paths` keeps only the cracks that step in
     both.)
@@ -712,7 +724,7 @@ def _layout_stage(
     all_idx, org = all_idx[keep], org[keep]
     n_cracks = 0
     if cracks and all_idx.size >= 2:
-        strong = peaks[score[peaks] >= t_strong**2]
+        strong = peaks[score[peaks] >= t_crack**2]
         xs = strong * dx
         xj = all_idx * dx
         j = np.clip(np.searchsorted(xj, xs), 1, xj.size - 1)
@@ -771,11 +783,12 @@ def _segment(
     """Stretches of the profile with a layout of their own (a new section, approach slabs).
 
     Windows of ``max(10 periods, 80 m)``, a quarter window apart, in which at least
-    ``MIN_FOREIGN_CANDIDATES`` strong candidates lie and fewer than half of them are within
-    ``2 tol`` of a joint of the layout found are *foreign*; each run of foreign windows is
-    surveyed on its own (:func:`find_joints` of that stretch), and its joints replace the
-    layout's there.  A stretch found not jointed keeps only the joints detected in it (the
-    layout's predicted joints are dropped: the layout does not hold there).
+    ``MIN_FOREIGN_CANDIDATES`` candidates (``sqrt(S)`` at least the base threshold) lie and
+    fewer than half of them are within ``2 tol`` of a joint of the layout found are
+    *foreign*; each run of foreign windows is surveyed on its own (:func:`find_joints` of that
+    stretch), and when it shows a layout of its own its joints replace the first layout's
+    there.  A stretch that shows none keeps the first layout's joints (a bridge deck or an
+    asphalt patch inside a jointed section is not told apart: known limit).
 
     Returns
     -------
@@ -838,10 +851,10 @@ def _segment(
                 sections.append({"start_m": a, "end_m": b, **{k: sub_lay[k] for k in
                                  ("description", "spacings_m", "period_m", "uniform")
                                  if k in sub_lay}})
-        else:
-            keep &= ~(inside & (origin == "predicted"))
-            sections.append({"start_m": a, "end_m": b, "description": "no layout found",
-                             "spacings_m": None, "period_m": None, "uniform": None})
+        else:  # no layout of its own: the first layout's joints stay (said in the record)
+            sections.append({**main, "start_m": a, "end_m": b,
+                             "description": main.get("description", "") + " (this stretch "
+                             "alone shows no layout of its own)"})
         prev = b
     if prev < span:
         sections.append({**main, "start_m": prev, "end_m": float(span)})

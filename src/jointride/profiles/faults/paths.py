@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...errors import InputError
-from ._common import _as_elevation, _windows
+from ._common import DEFAULT_THRESHOLD, _as_elevation, _windows
 from .measure import DEFAULT_EXCLUSION, DEFAULT_WINDOW, _check_estimator, _measure, _transition
 from .survey import FaultSurvey, _origin_flags, fault_survey
 
@@ -353,6 +353,10 @@ def survey_wheel_paths(
     if len(set(lengths.values())) > 1:
         raise InputError(f"elevations: wheel paths differ in length ({lengths}); expected one "
                          "profile of several wheel paths")
+    if pair and len(ys) == 2 and options.get("cracks", True):
+        # cracks are confirmed across the wheel paths below, so each path lists them from the
+        # base threshold, not only from the strong candidates' level
+        options = {"crack_threshold": options.get("threshold", DEFAULT_THRESHOLD), **options}
     out = {k: fault_survey(y, spacing, **options) for k, y in ys.items()}
     if not pair or len(out) != 2:
         return out

@@ -126,9 +126,10 @@ def pattern_from_anchors(positions: ArrayLike, period: float, tol: float) -> Pat
     """The slab lengths of one period, from the joints found one period apart.
 
     For every anchor with another anchor one period later (within ``2 tol``), the joints in
-    between cut the period into parts: the composition seen from that joint's phase.  The most
-    frequent number of parts ``m`` is taken (of near-equal counts the larger: a missed joint
-    merges two parts, an extra one is rare), the compositions with ``m`` parts are rotated onto
+    between cut the period into parts: the composition seen from that joint's phase.  The
+    largest number of parts ``m`` seen in at least 10 % of the windows (and three) is taken (a
+    missed joint merges two parts; an extra anchor, which needs partners a period away, is
+    rare), the compositions with ``m`` parts are rotated onto
     the first of them (the rotation with the least total difference) and the median of each part
     is the pattern, scaled to sum to the period.  Parts that differ by less than ``2 tol`` from
     each other make uniform slabs.  None when no anchor has a partner one period away.
@@ -165,8 +166,8 @@ def pattern_from_anchors(positions: ArrayLike, period: float, tol: float) -> Pat
     if not comps:
         return None
     freq = {k: len(v) for k, v in comps.items()}
-    top = max(freq.values())
-    m = max(k for k, v in freq.items() if v >= 0.6 * top)
+    total = sum(freq.values())
+    m = max(k for k, v in freq.items() if v >= max(3, 0.1 * total) or v == max(freq.values()))
     rows = comps[m]
     ref = rows[0]
     aligned = []

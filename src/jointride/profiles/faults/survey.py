@@ -246,7 +246,7 @@ class FaultSurvey:
                     [None] * self.count if self.pair_offsets is None else self.pair_offsets,
                     strict=True)
             ],
-            "layout": self.layout,
+            "layout": _layout_from(self.layout, start),
             "pairing": self.pairing,
             "sign": ("approach minus leave slab (AASHTO R 36): positive = step down in "
                      "travel direction"),
@@ -303,6 +303,7 @@ def fault_survey(
     assume_jointed: bool = False,
     pattern: Any = None,
     cracks: bool = True,
+    crack_threshold: float | None = None,
 ) -> FaultSurvey:
     """Find the joints of a profile (unless ``joints`` is given) and measure their faults.
 
@@ -324,6 +325,8 @@ def fault_survey(
         Repeating slab lengths in order, when the layout is known (:func:`find_joints`). [m]
     cracks : bool
         Also find and measure faulted transverse cracks between the joints.
+    crack_threshold : float, optional
+        Detector level of a crack (:func:`find_joints`). [-]
 
     Returns
     -------
@@ -352,6 +355,7 @@ def fault_survey(
             estimator=estimator,
             pattern=pattern,
             cracks=cracks,
+            crack_threshold=crack_threshold,
         )
         xj, length, evidence = det.positions, det.slab_length, det.evidence
         origin = det.origin
@@ -394,6 +398,17 @@ def fault_survey(
         origin=list(origin),
         noise=noise,
     )
+
+
+def _layout_from(layout: dict[str, Any] | None, start: float) -> dict[str, Any] | None:
+    """The layout record with its sections' ends along the profile (``start`` added). [m]"""
+    if layout is None:
+        return None
+    out = dict(layout)
+    if out.get("sections"):
+        out["sections"] = [{**s, "start_m": s["start_m"] + start, "end_m": s["end_m"] + start}
+                           for s in out["sections"]]
+    return out
 
 
 def _origin_flags(flags: list[str], origin: list[str]) -> list[str]:
