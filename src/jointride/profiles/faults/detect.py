@@ -556,8 +556,9 @@ def _assist(
 def _period_tolerance(positions: NDArray, period: float, dx: float) -> float:
     """Half-width of the window about one period, from the spread of the distances near it. [m]
 
-    ``3.5`` robust standard deviations of the distances between candidates within 15 % of one
-    period, about the period (plus two samples), between 0.15 m and 0.5 m.
+    ``3.5`` robust standard deviations of the distances between candidates within 0.5 m of one
+    period, about the period (plus two samples), between 0.15 m and 0.5 m (the chance pairs of
+    false candidates, spread over the whole neighbourhood, would widen it).
     """
     p = np.sort(positions)
     dd = []
@@ -567,6 +568,7 @@ def _period_tolerance(positions: NDArray, period: float, dx: float) -> float:
             break
         dd.append(d[np.abs(d - period) <= 0.15 * period])
     r = np.concatenate(dd) - period if dd else np.zeros(0)
+    r = r[np.abs(r) <= 0.5]  # the peak about the period, not the chance pairs beside it
     if r.size < 5:
         return 0.5
     spread = 1.4826 * float(np.median(np.abs(r - np.median(r))))
@@ -589,9 +591,11 @@ def _pattern_hypothesis(
     autocorrelation over ``PERIOD_RANGE`` (or taken from the given pattern), the candidates on
     that period's grid give the pattern (:func:`pattern_from_anchors`), and the fit of the gaps
     between consecutive strong candidates to the pattern is tested against chance
-    (:func:`pattern_periodicity`); the level with the largest z is kept.  Without a given
+    (:func:`pattern_periodicity`); of the levels that pass the verdict's thresholds, the one
+    with the largest z is kept.  Without a given
     pattern the hypothesis replaces a uniform verdict only when it is not itself uniform and
-    its z exceeds the uniform one's by 20 % (the pattern has more freedom).
+    its z exceeds the uniform one's by 20 % (the pattern has more freedom), or it fits as many
+    gaps within half the uniform tolerance.
 
     Returns
     -------
@@ -618,14 +622,18 @@ def _pattern_hypothesis(
             continue
         tol = min(tol, max(0.15, tol_frac * min(pat.spacings)))
         f, f0, zz = pattern_periodicity(xc, pat, tol, span)
-        if not np.isfinite(zz):
+        if not np.isfinite(zz) or f < MIN_PERIODIC_FRACTION or zz < MIN_PERIODICITY_Z:
             continue
         if best is None or zz > best[4]:
             best = (pat, tol, f, f0, zz, cands, factor * t_hi)
-    if best is None or best[2] < MIN_PERIODIC_FRACTION or best[4] < MIN_PERIODICITY_Z:
+    if best is None:
         return None
     if given is None and uniform is not None:
-        if best[0].uniform or best[4] < 1.2 * uniform[4]:
+        # a pattern replaces uniform slabs when it is not itself uniform and it explains the
+        # gaps better: a z 20 % larger, or as many gaps within half the tolerance (the uniform
+        # fit of, e.g., 12-15-13-14 ft needs a window of +-0.5 m about 13.5 ft)
+        tighter = best[1] <= 0.5 * uniform[1] and best[2] >= uniform[2] - 0.05
+        if best[0].uniform or not (best[4] >= 1.2 * uniform[4] or tighter):
             return None
     return best
 
