@@ -845,13 +845,15 @@ def _segment(
             sub = _find_joints(y[ia : ib + 1], dx, depth=depth + 1, **options)
         except InputError:
             continue
+        sub_lay = sub.evidence.layout or {}
+        if sub.evidence.jointed and _same_layout(sub_lay, layout_doc, tol):
+            continue  # the same layout, found again: the first one's joints stay
         if prev < a:
             sections.append({**main, "start_m": prev, "end_m": a})
         if sub.evidence.jointed and sub.positions.size:
             keep &= ~inside
             add_pos.append(sub.positions + ia * dx)
             add_org.append(np.asarray(sub.origin, dtype=object))
-            sub_lay = sub.evidence.layout or {}
             if sub_lay.get("sections"):  # the stretch's own parts, nested
                 sections += [{**s, "start_m": a + s["start_m"], "end_m": a + s["end_m"]}
                              for s in sub_lay["sections"]]
@@ -866,6 +868,15 @@ def _segment(
         prev = b
     if prev < span:
         sections.append({**main, "start_m": prev, "end_m": float(span)})
+    # neighbouring parts of one layout are one section
+    merged: list[dict[str, Any]] = []
+    for s in sections:
+        if merged and _same_layout(s, merged[-1], tol) and \
+                s.get("description") == merged[-1].get("description"):
+            merged[-1] = {**merged[-1], "end_m": s["end_m"]}
+        else:
+            merged.append(s)
+    sections = merged
     pos = np.concatenate([pos[keep]] + add_pos)
     origin = np.concatenate([origin[keep]] + add_org)
     order = np.argsort(pos, kind="stable")
@@ -880,3 +891,14 @@ def _segment(
             drop[k + 1 if origin[k + 1] == "predicted" or origin[k] != "predicted" else k] = True
         pos, origin = pos[~drop], origin[~drop]
     return pos, origin, sections
+
+
+def _same_layout(a: dict[str, Any], b: dict[str, Any], tol: float) -> bool:
+    """Whether two layout records hold the same pattern (some rotation, each slab within
+    ``max(2 tol, 2 %)``)."""
+    sa, sb = a.get("spacings_m"), b.get("spacings_m")
+    if not sa or not sb or len(sa) != len(sb):
+        return False
+    pa, pb = np.asarray(sa, dtype=float), np.asarray(sb, dtype=float)
+    lim = np.maximum(2 * tol, 0.02 * pb)
+    return any(bool(np.all(np.abs(np.roll(pa, k) - pb) <= lim)) for k in range(pa.size))
