@@ -1,7 +1,7 @@
 """Benchmark: repeat-run comparison and grinding simulation against section length.
 
 For each length (default 0.5, 1.6, 8 km) a 25 mm profile of moderate roughness
-(IRI about 1.5 m/km, :func:`jointride.synthetic.synthetic_unjointed_profile`) is
+(IRI about 1.5 m/km, :func:`jointride.profiles.synthetic.synthetic_unjointed_profile`) is
 built; then
 
 * ``compare``: :func:`jointride.profiles.compare.compare_runs` of three runs

@@ -8,14 +8,9 @@ import pytest
 
 import jointride
 
-#: Old flat paths (deprecated shims) are skipped: getting names from them warns.
-SHIMS = {"ride", "faults", "survey", "vehicle", "geometry", "spectra", "indices", "joints",
-         "baseroad", "calibration", "sweeps", "roughness", "e1926", "tire", "quality",
-         "sections", "synthetic", "cli_measured", "_kernel", "_kernel_jit", "_moved"}
-
 MODULES = sorted(
     m.name for m in pkgutil.walk_packages(jointride.__path__, "jointride.")
-    if m.name.split(".")[1] not in SHIMS and not m.name.endswith("__main__")
+    if not m.name.endswith("__main__")
     and ".data." not in m.name
 )
 

@@ -568,19 +568,3 @@ def finite_or_none(value: Any) -> float | None:
         return None
     v = float(value)
     return v if math.isfinite(v) else None
-
-
-def __getattr__(name: str) -> Any:
-    """The click option types lived here before 0.2 (deprecated): now ``jointride.cli.options``.
-
-    PEP 562: getting ``Quantity``, ``Number`` or ``Count`` from this module warns and
-    imports the CLI framework only then; nothing else here needs click.
-    """
-    if name in ("Quantity", "Number", "Count"):
-        import importlib
-        import warnings
-
-        warnings.warn(f"jointride.units.{name} is deprecated (removed in 0.3): import it "
-                      "from jointride.cli.options", DeprecationWarning, stacklevel=2)
-        return getattr(importlib.import_module("jointride.cli.options"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

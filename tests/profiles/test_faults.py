@@ -735,8 +735,8 @@ def test_long_profile_detection_memory_within_five_times_the_data():
         assert hit.mean() > 0.95
         assert np.count_nonzero(false > 0.10) <= 0.005 * len(joints)
         # faults: the GLS fit's error on 0.05 mm noise and class A roughness (the joints-given
-        # test in test_survey.py measures a median of 0.35 mm on 10 km, here 0.32 mm); 0.5 mm
-        # bounds it
+        # test in tests/profiles/test_survey.py measures a median of 0.35 mm on 10 km, here
+        # 0.32 mm); 0.5 mm bounds it
         err = np.abs(sv.faults[near[hit]] - faults[hit])
         assert np.median(err[np.isfinite(err)]) < 5e-4
 

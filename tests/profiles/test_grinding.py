@@ -215,8 +215,8 @@ def test_any_plan_never_raises_and_met_means_met(seed, target, depth, head):
 @pytest.mark.parametrize("mode, base", [("segment", 100.0), ("continuous", 7.62)])
 def test_planner_index_equals_ride_from_scratch(bumpy, mode, base):
     # the planner's locally updated segment / continuous IRI after a trial equals
-    # jointride.ride on the changed profile (1e-9 m/km: local update and cumulative sums
-    # in another order; IRI values are ~1 m/km)
+    # jointride.profiles.segments on the changed profile (1e-9 m/km: local update and
+    # cumulative sums in another order; IRI values are ~1 m/km)
     from jointride.profiles.grinding import _Planner
 
     plan = _Planner(bumpy, DX, mode, 1.0, base)

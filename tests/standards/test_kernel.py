@@ -711,7 +711,7 @@ def test_compilation_is_announced_once(tmp_path):
 
     code = (
         "import numpy as np\n"
-        "from jointride import _kernel as K\n"
+        "from jointride.standards import _kernel as K\n"
         "from jointride.standards.e1926 import transition_matrices, initial_state\n"
         "y = np.linspace(0.0, 0.01, 200)\n"
         "st, pr = transition_matrices(0.025)\n"

@@ -10,9 +10,6 @@ command line or option value; 3 an output could not be written; 130 interrupted.
 
 from __future__ import annotations
 
-import warnings
-from typing import Any
-
 import click
 
 from ..batch import EXIT_INTERRUPTED, EXIT_OUTPUT, EXIT_STATUS_HELP
@@ -64,35 +61,6 @@ def main(argv: list[str] | None = None) -> int:
         click.echo(f"jointride: error: output not written: {exc}", err=True)
         return EXIT_OUTPUT
     return 0
-
-
-#: Names that lived in the single-module CLI (``jointride.cli``) before 0.2: where they are now.
-_MOVED = {
-    **dict.fromkeys(("VEHICLES SLAB_LENGTH JOINT_WIDTH FAULT CONTACT TIRE_PRESSURE WHEEL_LOAD "
-                     "TIRE_WIDTH TIRE_RADIUS SPEED_RANGE IRI_SPEED IRI IRI_MEASURED JERK SLOPE "
-                     "PSI_MEASURED JOINT_COUNT SEED is_psi_index emit geometry_options "
-                     "vehicle_options output_options build_geometry vehicle_kwargs").split(),
-                    "jointride.cli.options"),
-    **dict.fromkeys(("joint_command sweep_command max_fault_command random_faults_command "
-                     "smooth_command calibrate_command demo_command SWEEP_KINDS "
-                     "SWEEP_RANGES").split(), "jointride.cli.model"),
-    # the output helpers are now the one converter of jointride.units (unit_of: key_unit)
-    "to_us": "jointride.units", "units_map": "jointride.units", "PSI_UNIT": "jointride.units",
-    "unit_of": "jointride.units",
-}
-
-
-def __getattr__(name: str) -> Any:
-    """Old names of ``jointride.cli`` (deprecated): re-exported from their new modules."""
-    if name in _MOVED:
-        import importlib
-
-        new = _MOVED[name]
-        attr = "key_unit" if name == "unit_of" else name
-        warnings.warn(f"jointride.cli.{name} is deprecated; use {new}.{attr} "
-                      "(the old path is removed in 0.3)", DeprecationWarning, stacklevel=2)
-        return getattr(importlib.import_module(new), attr)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = ["as_option", "cli", "main"]

@@ -152,7 +152,7 @@ def steady_state_iri(
 #: Highest harmonic kept in the suspension-rate waveform of long sequences: past
 #: 25 cycles/m the rate of a joint sequence (ramps over the contact length, then the
 #: vehicle and the 250 mm average) holds about 2e-12 of its energy
-#: (``tests/test_survey.py``). [cycles/m]
+#: (``tests/profiles/test_survey.py``). [cycles/m]
 RATE_MAX_FREQUENCY = 25.0
 #: Values per block in element-wise passes over long arrays (bounds temporaries). [-]
 _CHUNK = 1 << 16
@@ -212,7 +212,7 @@ def mean_abs_periodic(spectrum: np.ndarray, period: float,
     ``w`` at both ends) and ``W`` is taken there; because ``W' = w = 0`` at a
     zero, an error ``d`` in its position costs only ``O(d^2)``, and the
     interpolant's error is ``O(h^4)`` in the step ``h``, against ``O(h^2)`` for
-    a rectangle rule on the kinks of ``|w|`` (``tests/test_survey.py``: 5e-7 at
+    a rectangle rule on the kinks of ``|w|`` (``tests/profiles/test_survey.py``: 5e-7 at
     43 samples per wavelength).  A joint sequence's rate has most of its energy
     below 2 cycles/m, so 50 samples per metre give ~1e-9 relative.
     """

@@ -20,7 +20,7 @@ the point-to-point slope ``(z[i+1] - z[i]) / dx`` with the same settings; for
 wavelengths long beside ``dx`` it equals :math:`(2\\pi n)^2 G_d(n)`.
 
 ISO 8608 fit: :math:`G_d(n) = G_d(n_0)(n/n_0)^{-w}`, ``n0 = 0.1 cycles/m``
-(ISO 8608 clause 5.3, :data:`jointride.roughness.N0`), fitted by least squares
+(ISO 8608 clause 5.3, :data:`jointride.model.roughness.N0`), fitted by least squares
 of ``ln G_d`` on ``ln(n/n0)`` over one-third-octave band averages of the Welch
 estimate inside the fit band (default 0.011-2.83 cycles/m, wavelengths 91 m to
 0.35 m), each band weighted equally so the many narrow high-wavenumber bins
@@ -369,14 +369,14 @@ def golden_car_slope_gain(wavenumber: ArrayLike) -> NDArray:
     -------
     ndarray
         :math:`|H(n)| = |Z_s - Z_u| / |Z|` of the Golden Car (ASTM E1926,
-        :data:`jointride.vehicle.PRESETS` ``"golden-car"``) at 80 km/h and
+        :data:`jointride.model.vehicle.PRESETS` ``"golden-car"``) at 80 km/h and
         :math:`\\omega = 2\\pi n v`: the suspension rate :math:`i\\omega(Z_s - Z_u)`
         over the speed ``v``, per unit profile slope :math:`i\\omega Z / v` (0 at n = 0).
         [-]
 
     Notes
     -----
-    :func:`jointride.vehicle.relative_response` (Liu & Wang Eqs. 5-6) gives
+    :func:`jointride.model.vehicle.relative_response` (Liu & Wang Eqs. 5-6) gives
     :math:`(Z_s - Z_u)/Z`; the factors :math:`i\\omega` and :math:`v` cancel.
     """
     from ..model.vehicle import PRESETS, relative_response
