@@ -31,7 +31,6 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
-import math
 import os
 import sys
 import time
@@ -41,6 +40,7 @@ from typing import Any
 
 from .atomic import atomic_write, atomic_write_bytes, atomic_write_text, remove_stale_temps
 from .errors import InputError
+from .units import json_ready
 
 #: Exceptions that mark a *file* as bad (recorded, batch continues): all of them.
 #: ``KeyboardInterrupt`` and ``SystemExit`` are not ``Exception`` and still stop the run.
@@ -1182,40 +1182,6 @@ class ParquetSink:
 
 
 # --------------------------------------------------------------------------- atomic output
-
-
-def json_ready(obj: Any) -> Any:
-    """Recursively replace NaN/inf floats by None and NumPy scalars/arrays by Python types.
-
-    Parameters
-    ----------
-    obj : Any
-        Dicts, lists, tuples, arrays and scalars, nested.
-
-    Returns
-    -------
-    Any
-        The same structure of plain Python types (dict keys as ``str``).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> json_ready({"iri_m_per_km": np.float64(1.5), "fault_mm": np.array([1.0, np.nan])})
-    {'iri_m_per_km': 1.5, 'fault_mm': [1.0, None]}
-    """
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {str(k): json_ready(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [json_ready(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return [json_ready(v) for v in obj.tolist()]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def dumps_json(obj: Any) -> str:

@@ -568,3 +568,67 @@ def finite_or_none(value: Any) -> float | None:
         return None
     v = float(value)
     return v if math.isfinite(v) else None
+
+
+def json_ready(obj: Any) -> Any:
+    """Recursively replace NaN/inf floats by None and NumPy scalars/arrays by Python types.
+
+    Parameters
+    ----------
+    obj : Any
+        Dicts, lists, tuples, arrays and scalars, nested.
+
+    Returns
+    -------
+    Any
+        The same structure of plain Python types (dict keys as ``str``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> json_ready({"iri_m_per_km": np.float64(1.5), "fault_mm": np.array([1.0, np.nan])})
+    {'iri_m_per_km': 1.5, 'fault_mm': [1.0, None]}
+    """
+    import numpy as np
+
+    if isinstance(obj, dict):
+        return {str(k): json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_ready(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return [json_ready(v) for v in obj.tolist()]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def document(record: dict[str, Any], system: str = "si",
+             units: dict[str, str] | None = None) -> dict[str, Any]:
+    """The ``--json`` document of a record: its values in ``system`` and a ``units`` map.
+
+    What the command line prints with ``--json`` and the web API serves.
+
+    Parameters
+    ----------
+    record : dict
+        SI record, keys ``<quantity>_<unit>``.
+    system : {"si", "us"}
+        Output units (:func:`to_us` for ``"us"``).
+    units : dict, optional
+        Overrides the units read from the key names.
+
+    Returns
+    -------
+    dict
+        JSON-ready (NaN as None): the record's keys and ``units``.
+
+    Examples
+    --------
+    >>> document({"fault_mm": 3.0}, "si")
+    {'fault_mm': 3.0, 'units': {'fault_mm': 'mm'}}
+    """
+    rec = to_us(record) if system == "us" else dict(record)
+    units = {**units_map(rec, system), **(units or {})}
+    return json_ready({**rec, "units": units})

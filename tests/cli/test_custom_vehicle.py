@@ -78,7 +78,7 @@ def test_a_custom_vehicle_is_the_library_quarter_car(capsys):
 
 @pytest.mark.parametrize(("args", "needle"), [
     (["--vehicle", "custom", "--k1", "653/s^2"], "give --k2, --c, --mu too"),
-    (["--k2", "63.3/s^2"], "--k2: custom vehicle parameters need --vehicle custom"),
+    (["--k2", "63.3/s^2"], "--k2: custom vehicle parameters need --vehicle=custom"),
     (["--vehicle", "custom", "--k1", "653", "--k2", "63.3/s^2", "--c", "6/s", "--mu", "0.15"],
      "'653': no unit given; expected a stiffness"),
     (["--vehicle", "custom", "--k1", "6/s", "--k2", "63.3/s^2", "--c", "6/s", "--mu", "0.15"],

@@ -13,8 +13,7 @@ from __future__ import annotations
 import click
 
 from ..batch import EXIT_INTERRUPTED, EXIT_OUTPUT, EXIT_STATUS_HELP
-from ..errors import InputError
-from .options import as_option
+from ..errors import FormatError, InputError, as_option
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]},
@@ -55,7 +54,9 @@ def main(argv: list[str] | None = None) -> int:
         click.echo(f"jointride: error: {exc.format_message()}", err=True)
         return 2
     except InputError as exc:
-        click.echo(f"jointride: error: {as_option(str(exc))}", err=True)
+        # the library names its parameters (fault=...); a file's error names the file
+        message = str(exc) if isinstance(exc, FormatError) else as_option(str(exc))
+        click.echo(f"jointride: error: {message}", err=True)
         return 2
     except OSError as exc:  # the commands here read no files: an output was not written
         click.echo(f"jointride: error: output not written: {exc}", err=True)

@@ -27,9 +27,11 @@ import click
 from ..batch import EXIT_STATUS_HELP
 from ..checks import RANGES
 from ..errors import InputError
+from ..jobs import _open_job_file
+from ..plotting.measured import png_bytes
 from ..units import FT, MI, parse_quantity, to_us, units_map
 from .options import Quantity
-from .profiles import _open_job_file, _png, _positive, _run_job, batch_options, file_options
+from .profiles import _positive, _run_job, batch_options, file_options
 
 
 def _finish(record: dict[str, Any], units: str) -> dict[str, Any]:
@@ -281,8 +283,8 @@ class PsdJob(ChannelJob):
         """Elevation and slope PSD, all channels on one plot each (see :class:`ChannelJob`)."""
         from ..plotting.analyses import plot_psd
 
-        return {"psd": _png(plot_psd(results).figure),
-                "psd_slope": _png(plot_psd(results, quantity="slope").figure)}
+        return {"psd": png_bytes(plot_psd(results).figure),
+                "psd_slope": png_bytes(plot_psd(results, quantity="slope").figure)}
 
 
 @click.command("psd", epilog=EXIT_STATUS_HELP)
@@ -390,7 +392,7 @@ class StraightedgeJob(ChannelJob):
         from ..plotting.measured import new_axes
 
         return {f"{res.channel}_straightedge":
-                _png(plot_straightedge(res, ax=new_axes(), units=self.units).figure)
+                png_bytes(plot_straightedge(res, ax=new_axes(), units=self.units).figure)
                 for res in results}
 
 
@@ -534,7 +536,7 @@ class ProfilographJob(ChannelJob):
         from ..plotting.measured import new_axes
 
         return {f"{res.channel}_profilograph":
-                _png(plot_profilograph(res, ax=new_axes(), units=self.units).figure)
+                png_bytes(plot_profilograph(res, ax=new_axes(), units=self.units).figure)
                 for res in results}
 
 

@@ -8,17 +8,18 @@ import json
 from typing import Any
 
 import click
-import numpy as np
 
-from ..batch import json_ready
-from ..checks import RANGES, check_range, csv_frame
-from ..errors import InputError
+from ..checks import csv_frame
 from ..model import indices
-from ..model.tire import (
-    DEFAULT_TIRE_WIDTH,
-    DEFAULT_WHEEL_LOAD,
+from ..model.records import (
+    SWEEP_KINDS,
+    calibration_record,
+    joint_record_of,
+    max_fault_record_of,
+    random_faults_record,
+    smoothing_record,
+    sweep_record_of,
 )
-from ..units import UNITS
 from .options import (
     CUSTOM_VEHICLES,
     FAULT,
@@ -30,15 +31,10 @@ from .options import (
     SEED,
     SPEED_RANGE,
     VEHICLES,
-    build_geometry,
     custom_vehicle_options,
     emit,
     geometry_options,
     output_options,
-    resolve_vehicle,
-    to_us,
-    units_map,
-    vehicle_kwargs,
     vehicle_options,
 )
 from .reports import exit_on_output_errors, pdf_single_file, report_options, write_sweep_reports
@@ -55,84 +51,8 @@ from .reports import exit_on_output_errors, pdf_single_file, report_options, wri
 def joint_command(as_json: bool, system: str, base_road: str | None, no_time_domain: bool,
                   **kw: Any) -> None:
     """One case: IRI (Eq. 12, exact, E1926), sigma_J (Eq. 9) and PSI (Eq. 10)."""
-    emit(joint_record(base_road, no_time_domain, **kw), as_json, system)
-
-
-def joint_record(base_road: str | None, no_time_domain: bool, **kw: Any) -> dict[str, Any]:
-    """The SI record of ``jointride joint`` from its parsed options (also the web API's).
-
-    Parameters
-    ----------
-    base_road : str or None
-        ``--base-road``: an ISO 8608 class A-H or an IRI with units.
-    no_time_domain : bool
-        ``--no-time-domain``: skip the E1926 simulation.
-    **kw
-        The geometry and vehicle options as click parsed them (SI: m, Pa, N, m/s).
-
-    Returns
-    -------
-    dict
-        Keys ``<quantity>_<unit>`` in SI: IRI three ways [m/km] (Eq. 12, exact, E1926),
-        ``sigma_j_m_per_s3`` (Eq. 9), ``psi`` (Eq. 10), and the base-road keys.
-
-    Examples
-    --------
-    >>> ctx = joint_command.make_context("joint", ["--fault=3mm", "--no-time-domain"])
-    >>> p = {k: v for k, v in ctx.params.items() if k not in ("as_json", "system")}
-    >>> round(joint_record(**p)["fault_mm"], 6)
-    3.0
-    """
-    from ..model.joints import evaluate_joint
-
-    geo, tire = build_geometry(kw)
-    vk = vehicle_kwargs(kw)
-    res = evaluate_joint(geo, time_domain=not no_time_domain, **vk)
-    record = res.to_dict()
-    if tire:
-        record.update(tire_pressure_kpa=tire["tire_pressure"] / UNITS["pressure"]["kPa"],
-                      wheel_load_n=tire["wheel_load"],
-                      tire_width_mm=tire["tire_width"] / UNITS["length"]["mm"])
-    if base_road is not None:
-        from ..model.baseroad import joints_on_base_road
-
-        base = _base_road(base_road)
-        br = joints_on_base_road(geo, base, vehicle=vk["vehicle"], speed=vk["speed"],
-                                 sigma_j0=vk["sigma_j0"], beta=vk["beta"])
-        record.update({k if k.startswith(("iri", "psi", "sigma", "base_")) else f"base_{k}": v
-                       for k, v in br.to_dict().items() if not k.startswith("joints_")})
-    return record
-
-
-def _base_road(text: str) -> Any:
-    from ..model.baseroad import base_road
-    from ..units import parse_quantity
-
-    t = text.strip()
-    if len(t) == 1 and t.upper() in "ABCDEFGH":
-        return base_road(t.upper())
-    if len(t) == 1 and t.isalpha():
-        raise InputError(f"--base-road={text!r}: expected an ISO 8608 class A-H or an IRI")
-    value = parse_quantity(t, "roughness", "--base-road")
-    return base_road(check_range(value, "iri", "--base-road", text))
-
-
-def _values(text: str, kind: str, option: str, limits: str | None = None,
-            count: str = "sweep_values") -> list[float]:
-    """A comma-separated list of values with units, each within ``RANGES[limits]``."""
-    from ..units import parse_quantity
-
-    parts = [p for p in text.replace(";", ",").split(",") if p.strip()]
-    if not parts:
-        raise InputError(f"{option}={text!r}: expected a comma-separated list, e.g. 1mm,2mm,3mm")
-    if len(parts) > RANGES[count].high:
-        raise InputError(f"{option}: {len(parts)} values; expected a {RANGES[count].what} of "
-                         f"{RANGES[count].text()} ({RANGES[count].why})")
-    values = [parse_quantity(p.strip(), kind, option) for p in parts]
-    if limits is not None:
-        for p, v in zip(parts, values, strict=True):
-            check_range(v, limits, option, p.strip())
-    return values
+    record = joint_record_of({"base_road": base_road, "no_time_domain": no_time_domain, **kw})
+    emit(record.to_dict(), as_json, system)
 
 
 def _output_path(suffix: str) -> Any:
@@ -153,16 +73,8 @@ def _output_path(suffix: str) -> Any:
     return check
 
 
-SWEEP_KINDS = {"fault": "length", "joint-width": "length", "contact-length": "length",
-               "tire-pressure": "pressure", "slab-length": "length", "speed": "speed"}
-#: Plausible range (jointride.checks.RANGES) of each swept parameter's values.
-SWEEP_RANGES = {"fault": "fault", "joint-width": "joint_width",
-                "contact-length": "contact_length", "tire-pressure": "tire_pressure",
-                "slab-length": "slab_length", "speed": "speed"}
-
-
 @click.command("sweep", short_help="Sweep one parameter: table, CSV and PNG with units.")
-@click.argument("parameter", type=click.Choice(sorted(SWEEP_KINDS)))
+@click.argument("parameter", type=click.Choice(sorted(k.replace("_", "-") for k in SWEEP_KINDS)))
 @click.option("--values", "values_text", required=True,
               help="Comma-separated values with units, e.g. 0mm,1mm,2mm or 180kPa,240kPa.")
 @geometry_options
@@ -191,12 +103,11 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
     pdf_single_file(pdf)
 
     name = parameter.replace("-", "_")
-    car = resolve_vehicle(vehicle, kw)
-    vehicle = str(getattr(car, "name", car))  # the figure's title
-    table, geo = sweep_table(parameter, values_text, base_road, time_domain, car, speed, **kw)
-    shown = table
-    if system == "us":
-        shown = to_us(table)
+    rec = sweep_record_of({"parameter": parameter, "values_text": values_text,
+                           "base_road": base_road, "time_domain": time_domain,
+                           "vehicle": vehicle, "speed": speed, **kw})
+    vehicle, geo = rec.vehicle, rec.geometry  # the figure's title
+    shown = rec.to_frame(system)
     if csv_path:
         from ..atomic import atomic_write
 
@@ -221,96 +132,11 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
         finally:
             plt.close(fig)
     if as_json:
-        click.echo(json.dumps(sweep_document(table, system), indent=2))
+        click.echo(json.dumps(rec.to_dict(system), indent=2))
     else:
         click.echo("Units in the column names (docs/nomenclature.md); PSI 0-5")
         click.echo(shown.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     exit_on_output_errors(report_errors)
-
-
-def sweep_table(parameter: str, values_text: str, base_road: str, time_domain: bool,
-                vehicle: str, speed: float, **kw: Any) -> tuple[Any, Any]:
-    """The SI table of ``jointride sweep`` from its parsed options (also the web API's).
-
-    Parameters
-    ----------
-    parameter : str
-        One of :data:`SWEEP_KINDS` (``fault``, ``slab-length``, ...).
-    values_text : str
-        ``--values``: comma-separated values with units, e.g. ``0mm,1mm,2mm``.
-    base_road : str
-        ``--base-road``: an ISO 8608 class A-H or an IRI with units.
-    time_domain : bool
-        Also run the E1926 simulation per row.
-    vehicle : str or QuarterCar
-        Vehicle for jerk and PSI: a preset, or ``custom`` with ``k1`` ... in ``kw``
-        (:func:`jointride.cli.options.resolve_vehicle`), or a QuarterCar.
-    speed : float
-        Speed for jerk and PSI. [m/s]
-    **kw
-        The geometry options as click parsed them (SI: m, Pa, N).
-
-    Returns
-    -------
-    table : pandas.DataFrame
-        One row per value, SI units in the column names.
-    geometry : JointGeometry
-        The geometry of the other parameters.
-
-    Examples
-    --------
-    >>> ctx = sweep_command.make_context("sweep", ["fault", "--values=0mm,2mm"])
-    >>> p = {k: v for k, v in ctx.params.items()
-    ...      if k not in ("as_json", "system", "csv_path", "plot_path")}
-    >>> table, _ = sweep_table(**p)
-    >>> table["fault_mm"].tolist()
-    [0.0, 2.0]
-    """
-    from ..model.sweeps import sweep
-
-    if isinstance(vehicle, str):  # a preset or "custom" with kw's --k1 ...
-        vehicle = resolve_vehicle(vehicle, kw)
-    values = _values(values_text, SWEEP_KINDS[parameter], "--values", SWEEP_RANGES[parameter])
-    name = parameter.replace("-", "_")
-    if name == "tire_pressure" and kw.get("contact_length") is not None:
-        raise InputError("--contact-length: a tire-pressure sweep sets the contact length from "
-                         "the pressure; give --wheel-load/--tire-width instead")
-    if name in ("fault", "joint_width", "slab_length"):
-        kw[name] = values[0]
-    if name == "contact_length":
-        kw["contact_length"] = values[0]
-    geo, tire = build_geometry(kw)
-    table = sweep(name, values, geo, _base_road(base_road), vehicle=vehicle, speed=speed,
-                  wheel_load=tire.get("wheel_load", DEFAULT_WHEEL_LOAD),
-                  tire_width=tire.get("tire_width", DEFAULT_TIRE_WIDTH),
-                  time_domain=time_domain)
-    return table, geo
-
-
-def sweep_document(table: Any, system: str) -> dict[str, Any]:
-    """The ``jointride sweep --json`` document of a sweep table: ``rows`` and ``units``.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        SI table of :func:`sweep_table`.
-    system : {"si", "us"}
-        Output units.
-
-    Returns
-    -------
-    dict
-        JSON-ready: ``rows`` (one dict per value) and ``units`` (per column).
-
-    Examples
-    --------
-    >>> import pandas as pd
-    >>> sweep_document(pd.DataFrame({"fault_mm": [1.0]}), "si")
-    {'rows': [{'fault_mm': 1.0}], 'units': {'fault_mm': 'mm'}}
-    """
-    shown = to_us(table) if system == "us" else table
-    units = units_map(dict.fromkeys(shown.columns, 0.0), system)
-    return json_ready({"rows": shown.to_dict(orient="records"), "units": units})
 
 
 @click.command("max-fault", short_help="QC/QA inverse: the largest fault that meets a target.")
@@ -334,58 +160,9 @@ def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, 
 
     The base road (--base-road) sets what the joints are added to; --fault is not used.
     """
-    emit(max_fault_record(target, limit_text, vehicle, speed, base_road, **kw), as_json, system)
-
-
-def max_fault_record(target: str, limit_text: str, vehicle: str, speed: float, base_road: str,
-                     **kw: Any) -> dict[str, Any]:
-    """The SI record of ``jointride max-fault`` from its parsed options (also the web API's).
-
-    Parameters
-    ----------
-    target : {"iri_increase", "iri_total", "psi_total", "psi_reduction"}
-        Index kept within the limit.
-    limit_text : str
-        ``--limit``: an IRI with units (e.g. ``0.5m/km``) or a PSI value.
-    vehicle : str
-        Vehicle preset for jerk and PSI, or ``custom`` with ``k1`` ... in ``kw``.
-    speed : float
-        Speed for jerk and PSI. [m/s]
-    base_road : str
-        ``--base-road``: an ISO 8608 class A-H or an IRI with units.
-    **kw
-        The geometry options as click parsed them (SI: m, Pa, N).
-
-    Returns
-    -------
-    dict
-        ``max_fault_mm`` [mm] and the indices at that fault
-        (:func:`jointride.model.sweeps.max_fault`).
-
-    Examples
-    --------
-    >>> ctx = max_fault_command.make_context(
-    ...     "max-fault", ["--target=psi_reduction", "--limit=0.5"])
-    >>> p = {k: v for k, v in ctx.params.items() if k not in ("as_json", "system")}
-    >>> 0 < max_fault_record(**p)["max_fault_mm"] < 25.4
-    True
-    """
-    from ..model.sweeps import max_fault
-    from ..units import parse_number, parse_quantity
-
-    if target.startswith("iri"):
-        limit = check_range(parse_quantity(limit_text, "roughness", "--limit"), "iri", "--limit",
-                            limit_text)
-    else:
-        try:
-            limit = parse_number(limit_text, "--limit")
-        except InputError:
-            raise InputError(f"--limit={limit_text!r}: expected a PSI value {RANGES['psi'].text()}"
-                             " (a plain number: PSI is an index, not a pressure)") from None
-        check_range(limit, "psi", "--limit", limit_text)
-    car = resolve_vehicle(vehicle, kw)
-    geo, _ = build_geometry(kw)
-    return max_fault(target, limit, geo, _base_road(base_road), vehicle=car, speed=speed)
+    record = max_fault_record_of({"target": target, "limit_text": limit_text, "vehicle": vehicle,
+                                  "speed": speed, "base_road": base_road, **kw})
+    emit(record.to_dict(), as_json, system)
 
 
 @click.command("random-faults", short_help="Random faults: the RMS rule beside the exact answer.")
@@ -409,23 +186,9 @@ def random_faults_command(n_joints: int, mean: float, sd: float, seed: int,
                           faults_text: str | None, vehicle: str, speed: float, as_json: bool,
                           system: str, **kw: Any) -> None:
     """Eqs. 15-16 for joints of random fault depth, beside the exact answer."""
-    from ..model.random_faults import random_fault_depths, random_faults
-
-    if faults_text:
-        faults = np.array(_values(faults_text, "length", "--faults", "fault", "joints"))
-    else:
-        faults = random_fault_depths(n_joints, mean, sd, seed)
-    if not np.any(faults > 0):  # the rule's error (Eqs. 15-16) would be 0 / 0
-        given = (f"--faults={faults_text!r}" if faults_text else
-                 f"--mean={1e3 * mean:g} mm, --sd={1e3 * sd:g} mm, --joints={n_joints}")
-        raise InputError(f"{given}: every fault is 0; expected at least one fault > 0 (the "
-                         "rule of Eqs. 15-16 is compared with the exact answer, 0 here)")
-    geo, _ = build_geometry(kw)
-    res = random_faults(faults, slab_length=geo.slab_length, joint_width=geo.joint_width,
-                        contact_length=geo.contact_length,
-                        pattern="alternating" if geo.pattern == "alternating" else "staircase",
-                        vehicle=vehicle, speed=speed)
-    emit(res.to_dict(), as_json, system)
+    record = random_faults_record(faults_text or None, n_joints=n_joints, mean=mean, sd=sd,
+                                  seed=seed, vehicle=vehicle, speed=speed, **kw)
+    emit(record.to_dict(), as_json, system)
 
 
 @click.command("smooth", short_help="What grinding or sealing the joints would give.")
@@ -447,20 +210,9 @@ def smooth_command(iri_m: float, sigma_j_m: float | None, psi_m: float | None, v
                    speed: float, sigma_j0: float | None, as_json: bool, system: str,
                    **kw: Any) -> None:
     """What smoothing the joints would give (Eq. 17; Eq. 18 through sigma_J)."""
-    from ..model.smoothing import smoothing_what_if
-
-    geo, _ = build_geometry(kw)
-    if geo.fault == 0 and geo.pattern != "aligned":
-        raise InputError("--fault=0: give the fault depth of the joints to be smoothed")
-    if sigma_j_m is not None and psi_m is not None:
-        raise InputError("--psi: give either --sigma-j or --psi, not both")
-    s0 = indices.SIGMA_J0 if sigma_j0 is None else sigma_j0
-    if sigma_j_m is None:
-        if psi_m is None:
-            raise InputError("--sigma-j: give the measured jerk intensity or --psi")
-        sigma_j_m = indices.sigma_j_from_psi(psi_m, s0)
-    res = smoothing_what_if(geo, iri_m, sigma_j_m, vehicle=vehicle, speed=speed, sigma_j0=s0)
-    emit(res.to_dict(), as_json, system)
+    record = smoothing_record(iri_m, sigma_j=sigma_j_m, psi=psi_m, vehicle=vehicle, speed=speed,
+                              sigma_j0=sigma_j0, **kw)
+    emit(record.to_dict(), as_json, system)
 
 
 @click.command("calibrate", short_help="Fit the jerk threshold sigma_J0 to PSR = 5 exp(-0.26 IRI).")
@@ -477,15 +229,10 @@ def smooth_command(iri_m: float, sigma_j_m: float | None, psi_m: float | None, v
 def calibrate_command(vehicle: str, speed: float, iri_min: float, iri_max: float,
                       show_table: bool, as_json: bool, system: str) -> None:
     """Fit sigma_J0 of Eq. 10 to Al-Omari & Darter's PSR = 5 exp(-0.26 IRI)."""
-    from ..model.calibration import calibrate_sigma_j0
-
-    if not iri_max > iri_min:
-        raise InputError(f"--iri-max={iri_max!r} m/km: expected more than --iri-min={iri_min!r}")
-    res = calibrate_sigma_j0(vehicle, speed, (iri_min, iri_max))
-    record = res.to_dict()
-    emit(record, as_json, system)
+    rec = calibration_record(vehicle, speed, iri_min, iri_max)
+    emit(rec.to_dict(), as_json, system)
     if show_table and not as_json:
-        click.echo(res.table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+        click.echo(rec.result.table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
 
 
 @click.command("demo", short_help="Reproduce the paper's Figures 3-4 and a summary table.")

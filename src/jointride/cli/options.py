@@ -13,24 +13,22 @@ from typing import Any
 
 import click
 
-from ..batch import json_ready
 from ..checks import RANGES
-from ..errors import InputError
+from ..errors import InputError, as_option
 from ..model import indices
-from ..model.geometry import PATTERNS, JointGeometry
+from ..model.geometry import PATTERNS
 from ..model.tire import (
     DEFAULT_TIRE_PRESSURE,
     DEFAULT_TIRE_RADIUS,
     DEFAULT_TIRE_WIDTH,
     DEFAULT_WHEEL_LOAD,
-    contact_length,
 )
 from ..model.vehicle import PRESETS
-from ..standards import e1926
 from ..units import (
     SI_UNITS,
     UNITS,
     _shown,
+    document,
     parse_number,
     parse_quantity,
     to_us,
@@ -218,36 +216,6 @@ def emit(record: dict[str, Any], as_json: bool, system: str,
         click.echo(f"{key:<{width}}  {text} {unit}".rstrip())
 
 
-def document(record: dict[str, Any], system: str,
-             units: dict[str, str] | None = None) -> dict[str, Any]:
-    """The ``--json`` document of a record: its values in ``system`` and a ``units`` map.
-
-    What :func:`emit` prints with ``--json``, returned instead (the web API serves it).
-
-    Parameters
-    ----------
-    record : dict
-        SI record, keys ``<quantity>_<unit>``.
-    system : {"si", "us"}
-        Output units (:func:`jointride.units.to_us` for ``"us"``).
-    units : dict, optional
-        Overrides the units read from the key names.
-
-    Returns
-    -------
-    dict
-        JSON-ready (NaN as None): the record's keys and ``units``.
-
-    Examples
-    --------
-    >>> document({"fault_mm": 3.0}, "si")
-    {'fault_mm': 3.0, 'units': {'fault_mm': 'mm'}}
-    """
-    rec = to_us(record) if system == "us" else dict(record)
-    units = {**units_map(rec, system), **(units or {})}
-    return json_ready({**rec, "units": units})
-
-
 # ---------------------------------------------------------------------------
 # shared options
 # ---------------------------------------------------------------------------
@@ -357,62 +325,6 @@ def custom_vehicle_options(func: Any) -> Any:
     return func
 
 
-def _per_s(value: float, power: str) -> str:
-    return f"{value:.6g}/s{power}"
-
-
-def resolve_vehicle(vehicle: str, kw: dict[str, Any]) -> Any:
-    """The vehicle of ``--vehicle``: a preset name, or the custom quarter car of ``--k1`` ...
-
-    Takes ``k1``, ``k2``, ``c``, ``mu`` and ``ct`` out of ``kw``.  A custom vehicle is
-    :class:`jointride.model.vehicle.QuarterCar` (Liu & Wang Eq. 6, parameters per unit
-    sprung mass) named by its parameters, so that the record says what was run.
-
-    Parameters
-    ----------
-    vehicle : str
-        ``--vehicle``: a preset (``golden-car``, ``liu-wang``) or ``custom``.
-    kw : dict
-        The command's keywords: ``k1``, ``k2`` [1/s^2], ``c``, ``ct`` [1/s], ``mu`` [-].
-
-    Returns
-    -------
-    str or QuarterCar
-        The preset name, or the custom vehicle.
-
-    Raises
-    ------
-    InputError
-        ``custom`` without one of k1, k2, c, mu; a parameter given with a preset.
-
-    Examples
-    --------
-    >>> resolve_vehicle("golden-car", {})
-    'golden-car'
-    >>> car = resolve_vehicle("custom", {"k1": 653.0, "k2": 63.3, "c": 6.0, "mu": 0.15})
-    >>> car.name
-    'custom (k1 653/s^2, k2 63.3/s^2, c 6/s, mu 0.15, ct 0/s)'
-    """
-    from ..model.vehicle import QuarterCar
-
-    given = {n: kw.pop(n, None) for n, _, _ in CUSTOM_VEHICLE_OPTIONS}
-    if vehicle != "custom":
-        extra = [f"--{n}" for n, v in given.items() if v is not None]
-        if extra:
-            raise InputError(f"{extra[0]}: custom vehicle parameters need --vehicle custom "
-                             f"(got --vehicle {vehicle})")
-        return vehicle
-    missing = [f"--{n}" for n in ("k1", "k2", "c", "mu") if given[n] is None]
-    if missing:
-        raise InputError(f"--vehicle custom: give {', '.join(missing)} too (a custom quarter "
-                         "car needs --k1, --k2, --c and --mu; --ct defaults to 0/s)")
-    ct = 0.0 if given["ct"] is None else given["ct"]
-    name = (f"custom (k1 {_per_s(given['k1'], '^2')}, k2 {_per_s(given['k2'], '^2')}, "
-            f"c {_per_s(given['c'], '')}, mu {given['mu']:.6g}, ct {_per_s(ct, '')})")
-    return QuarterCar(k1=given["k1"], k2=given["k2"], c=given["c"], mu=given["mu"], ct=ct,
-                      name=name)
-
-
 def output_options(func: Any) -> Any:
     """The ``--units`` and ``--json`` options.
 
@@ -432,99 +344,6 @@ def output_options(func: Any) -> Any:
     return func
 
 
-def build_geometry(kw: dict[str, Any]) -> tuple[JointGeometry, dict[str, Any]]:
-    """JointGeometry from CLI keywords; returns it and the tire inputs used (SI: Pa, N, m).
 
-    Parameters
-    ----------
-    kw : dict
-        The command's keywords; the geometry and tire ones are taken out of it.
-
-    Returns
-    -------
-    geometry : JointGeometry
-    tire : dict
-        The tire inputs used (``tire_pressure`` [Pa], ``wheel_load`` [N],
-        ``tire_width`` [m]), empty when the contact length was given.
-    """
-    tire: dict[str, Any] = {}
-    wc = kw.pop("contact_length")
-    pressure = kw.pop("tire_pressure")
-    load = kw.pop("wheel_load")
-    width = kw.pop("tire_width")
-    radius = kw.pop("tire_radius")
-    if wc is not None and any(v is not None for v in (pressure, load, width)):
-        raise InputError("--contact-length: give either a contact length or "
-                         "--tire-pressure/--wheel-load/--tire-width, not both")
-    if wc is None:
-        p = DEFAULT_TIRE_PRESSURE if pressure is None else pressure
-        w = DEFAULT_WHEEL_LOAD if load is None else load
-        b = DEFAULT_TIRE_WIDTH if width is None else width
-        for opt, value in (("--tire-pressure", p), ("--wheel-load", w), ("--tire-width", b)):
-            if value <= 0:
-                raise InputError(f"{opt}={value!r}: expected a value > 0")
-        wc = contact_length(p, w, b)
-        tire = {"tire_pressure": p, "wheel_load": w, "tire_width": b}  # SI: Pa, N, m
-    for opt, value in (("--slab-length", kw["slab_length"]), ("--joint-width", kw["joint_width"]),
-                       ("--contact-length", wc)):
-        if value <= 0:
-            raise InputError(f"{opt}={value!r} m: expected a length > 0")
-    if kw["fault"] < 0:
-        raise InputError(f"--fault={kw['fault']!r} m: expected a fault depth >= 0")
-    geo = JointGeometry(
-        slab_length=kw.pop("slab_length"),
-        joint_width=kw.pop("joint_width"),
-        fault=kw.pop("fault"),
-        contact_length=wc,
-        pattern=kw.pop("pattern"),
-        tire_radius=DEFAULT_TIRE_RADIUS if radius is None else radius,
-    )
-    return geo, tire
-
-
-def vehicle_kwargs(kw: dict[str, Any]) -> dict[str, Any]:
-    """The vehicle keywords of the library's joint model, taken out of the CLI keywords.
-
-    Parameters
-    ----------
-    kw : dict
-        The command's keywords (SI: speeds [m/s]).
-
-    Returns
-    -------
-    dict
-        ``vehicle``, ``speed`` [m/s], the IRI simulation's ``iri_vehicle`` and
-        ``iri_speed`` [m/s], ``sigma_j0`` [m/s^3] and ``beta`` (Eq. 10).
-    """
-    iri_speed = kw.pop("iri_speed")
-    return {
-        "vehicle": resolve_vehicle(kw.pop("vehicle"), kw),
-        "speed": kw.pop("speed"),
-        "iri_vehicle": kw.pop("iri_vehicle"),
-        "iri_speed": e1926.IRI_SPEED if iri_speed is None else iri_speed,
-        "sigma_j0": kw.pop("sigma_j0"),
-        "beta": kw.pop("beta"),
-    }
-
-
-def as_option(message: str) -> str:
-    """Name a library field as its CLI option: ``fault=0.04 ...`` -> ``--fault=0.04 ...``.
-
-    Parameters
-    ----------
-    message : str
-        An error message of the library.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> as_option("slab_length=0.1 m: expected 0.5-31 m")
-    '--slab-length=0.1 m: expected 0.5-31 m'
-    """
-    head, sep, rest = message.partition("=")
-    if sep and head.isidentifier() and not head.startswith("-"):
-        return f"--{head.replace('_', '-')}={rest}"
-    return message
+__all__ = ["as_option", "document", "emit", "geometry_options", "output_options", "to_us",
+           "units_map", "vehicle_options"]

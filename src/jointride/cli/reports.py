@@ -1,8 +1,8 @@
 """The ``--xlsx FILE`` and ``--pdf FILE|DIR`` options: ``iri``, ``faults``, ``compare``, ``sweep``.
 
-The library side is :mod:`jointride.export`; this module holds the options,
-the check of their paths (before anything runs: a bad path is exit 2) and the
-collector that gathers the records of a many-file run into one workbook.
+The library side is :mod:`jointride.export` (the collector of a many-file run's
+workbook: :mod:`jointride.export.collect`); this module holds the options and the
+check of their paths (before anything runs: a bad path is exit 2).
 Failures to write go through the command's output-failure path (exit 3,
 results still printed).
 """
@@ -14,10 +14,6 @@ from pathlib import Path
 from typing import Any
 
 import click
-
-#: Files of a run whose plots are embedded in the workbook (each adds ~3 PNGs); beyond
-#: this many input files the workbook holds the tables only (--plot DIR writes them all).
-XLSX_PLOT_FILES = 20
 
 
 def _xlsx_path(ctx: Any, param: Any, value: Any) -> Any:
@@ -138,76 +134,6 @@ def pdf_file(target: tuple[str, str], stem: str) -> str:
     return path if kind == "file" else str(Path(path) / f"{stem}.pdf")
 
 
-class WorkbookCollector:
-    """The records and plots of a many-file run, gathered for one workbook.
-
-    Parameters
-    ----------
-    command : {"iri", "faults"}
-        Selects the table builder (:func:`jointride.export.xlsx.iri_tables` ...).
-    units : {"si", "us"}
-        ``--units`` of the run (the records are in it).
-    """
-
-    def __init__(self, command: str, units: str) -> None:
-        self.command = command
-        self.units = units
-        self.records: list[dict[str, Any]] = []
-        self.images: list[tuple[str, bytes]] = []
-        self._plotted = 0
-
-    def add(self, path: str, record: dict[str, Any] | None, pngs: dict[str, bytes]) -> None:
-        """Keep one file's JSON record and its plots (PNG data by name).
-
-        Parameters
-        ----------
-        path : str
-            The input file.
-        record : dict or None
-            Its JSON record (as ``--json`` prints it).
-        pngs : dict of str to bytes
-            Plots by name.
-
-        Returns
-        -------
-        None
-        """
-        if record is not None:
-            from ..batch import json_ready
-
-            self.records.append(json_ready(record))
-        if pngs and self._plotted < XLSX_PLOT_FILES:  # bounded, also with --plot DIR
-            self._plotted += 1
-            self.images += [(f"{path}: {name}", data) for name, data in pngs.items()]
-
-    def write(self, target: str, batch: dict[str, Any]) -> None:
-        """Write the workbook of everything collected (atomically).
-
-        Parameters
-        ----------
-        target : str
-            The ``.xlsx`` file.
-        batch : dict
-            :meth:`jointride.batch.BatchResult.to_dict` of the run (summary sheet).
-
-        Returns
-        -------
-        None
-        """
-        from ..export.xlsx import faults_tables, iri_tables, summary_rows, write_workbook
-
-        build = iri_tables if self.command == "iri" else faults_tables
-        extra = []
-        if batch.get("n_files", 0) > XLSX_PLOT_FILES:
-            extra.append(("plots", f"embedded for at most {XLSX_PLOT_FILES} input files "
-                          "(all of them as PNG files: --plot DIR)", ""))
-        write_workbook(target, build(self.records), system=self.units,
-                       summary=summary_rows(self.command, self.units, batch, extra),
-                       images=self.images)
-
-
-
-
 def write_compare_reports(results: list[Any], units: str, xlsx: str | None,
                           pdf: str | None) -> list[str]:
     """Write the workbook and the PDF of ``jointride compare``; the outputs not written.
@@ -226,10 +152,10 @@ def write_compare_reports(results: list[Any], units: str, xlsx: str | None,
     list of str
         One line per output that could not be written (exit 3).
     """
-    from ..batch import json_ready
     from ..export.pdf import compare_pdf
     from ..export.xlsx import compare_tables, summary_rows, write_workbook
-    from .profiles import _png
+    from ..plotting.measured import png_bytes
+    from ..units import json_ready
 
     def workbook(path: str) -> None:
         from ..plotting.measured import new_axes
@@ -241,7 +167,7 @@ def write_compare_reports(results: list[Any], units: str, xlsx: str | None,
                                ("filtered", plot_filtered)):
                 ax = new_axes()
                 plot(res, ax=ax, units=units)
-                images.append((f"channel {res.channel}: {what}", _png(ax.figure)))
+                images.append((f"channel {res.channel}: {what}", png_bytes(ax.figure)))
         doc = json_ready({"channels": [r.to_dict(units=units) for r in results]})
         write_workbook(path, compare_tables(doc), system=units,
                        summary=summary_rows("compare", units), images=images)
@@ -288,17 +214,17 @@ def write_sweep_reports(shown: Any, figure: Any, units: str, xlsx: str | None,
     list of str
         One line per output that could not be written (exit 3).
     """
-    from ..batch import json_ready
     from ..export.pdf import sweep_pdf
     from ..export.xlsx import summary_rows, sweep_tables, write_workbook
-    from .profiles import _png
+    from ..plotting.measured import png_bytes
+    from ..units import json_ready
 
     rows = json_ready(shown.to_dict(orient="records"))
     return _write_reports(
         xlsx,
         lambda path: write_workbook(path, sweep_tables({"rows": rows}), system=units,
                                     summary=summary_rows("sweep", units),
-                                    images=[("sweep", _png(figure))]),
+                                    images=[("sweep", png_bytes(figure))]),
         pdf,
         lambda: sweep_pdf(figure, rows, units=units, title=f"Sweep of {shown.columns[0]}"))
 
@@ -323,6 +249,6 @@ def exit_on_output_errors(errors: list[str]) -> None:
         raise SystemExit(EXIT_OUTPUT)
 
 
-__all__ = ["XLSX_PLOT_FILES", "WorkbookCollector", "exit_on_output_errors", "pdf_file",
+__all__ = ["exit_on_output_errors", "pdf_file",
            "pdf_single_file", "pdf_target", "report_options", "write_compare_reports",
            "write_sweep_reports"]

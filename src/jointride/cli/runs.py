@@ -23,6 +23,7 @@ import click
 from ..batch import EXIT_STATUS_HELP
 from ..checks import RANGES
 from ..errors import InputError
+from ..jobs import _select
 from ..units import FT
 from .analyses import ChannelJob
 from .options import Quantity
@@ -31,7 +32,6 @@ from .profiles import (
     _non_negative,
     _positive,
     _run_job,
-    _select,
     _unit_notes,
     batch_options,
     file_options,
@@ -64,7 +64,7 @@ def _rating(ctx: Any, param: Any, value: Any) -> Any:
     return value
 
 
-def _png(fig: Any, out: Path, name: str) -> None:
+def _save_png(fig: Any, out: Path, name: str) -> None:
     from ..plotting.measured import save_png
 
     save_png(fig, out / f"{name}.png")
@@ -161,10 +161,10 @@ def compare_command(
         for res in results:
             ax = new_axes()
             plot_correlation(res, ax=ax, units=units)
-            _png(ax.figure, out, f"compare-{res.channel}-correlation")
+            _save_png(ax.figure, out, f"compare-{res.channel}-correlation")
             ax = new_axes()
             plot_filtered(res, ax=ax, units=units)
-            _png(ax.figure, out, f"compare-{res.channel}-filtered")
+            _save_png(ax.figure, out, f"compare-{res.channel}-filtered")
     if csv_out is not None:
         import pandas as pd
 
@@ -294,9 +294,8 @@ class GrindJob(ChannelJob):
 
     def plots(self, results: list[Any]) -> dict[str, bytes]:
         """Profile with the ground zones and, for an IRI target, the IRI before/after."""
-        from ..plotting.measured import new_axes
+        from ..plotting.measured import new_axes, png_bytes
         from ..plotting.runs import plot_grind_iri, plot_grinding
-        from .profiles import _png as png_bytes
 
         out = {}
         for r in results:

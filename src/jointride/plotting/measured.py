@@ -69,11 +69,28 @@ def save_png(fig: Any, path: str | os.PathLike, dpi: int = 120) -> None:
     dpi : int
         Resolution. [dots per inch]
     """
-    from ..batch import atomic_write_bytes
+    from ..atomic import atomic_write_bytes
 
+    atomic_write_bytes(path, png_bytes(fig, dpi))
+
+
+def png_bytes(fig: Any, dpi: int = 120) -> bytes:
+    """A figure as PNG bytes (for the reports, the web app and the batch outputs).
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+        The figure.
+    dpi : int
+        Resolution. [dots per inch]
+
+    Returns
+    -------
+    bytes
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
-    atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def _items(obj: Any) -> list[Any]:
@@ -261,4 +278,5 @@ def plot_continuous(
     return ax
 
 
-__all__ = ["new_axes", "plot_continuous", "plot_profile", "plot_segments", "save_png"]
+__all__ = ["new_axes", "plot_continuous", "plot_profile", "plot_segments", "png_bytes",
+           "save_png"]

@@ -211,8 +211,8 @@ def parse_options(command: click.Command, args: list[str]) -> dict[str, Any]:
 
 
 def _run(func: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
-    """Call a CLI record builder; its InputError is the CLI's one line (``as_option``)."""
-    from ..cli.options import as_option
+    """Call a library record function; its InputError is the CLI's one line (``as_option``)."""
+    from ..errors import as_option
 
     try:
         return func(*args, **kwargs)
@@ -248,12 +248,12 @@ def joint_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> doc["fault_mm"], doc["units"]["iri_exact_m_per_km"]
     (3.0, 'm/km')
     """
-    from ..cli.model import joint_command, joint_record
-    from ..cli.options import document
+    from ..cli.model import joint_command  # the option schema (click types and ranges)
+    from ..model.records import joint_record_of
 
     p = parse_options(joint_command, option_args(joint_command, items))
-    record = _run(joint_record, **_without(p, "as_json", "system"))
-    return document(record, p["system"])
+    record = _run(joint_record_of, _without(p, "as_json", "system"))
+    return record.document(p["system"])
 
 
 def max_fault_document(items: list[tuple[str, str]]) -> dict[str, Any]:
@@ -276,12 +276,12 @@ def max_fault_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> doc["status"], doc["units"]["max_fault_mm"]
     ('ok', 'mm')
     """
-    from ..cli.model import max_fault_command, max_fault_record
-    from ..cli.options import document
+    from ..cli.model import max_fault_command  # the option schema (click types and ranges)
+    from ..model.records import max_fault_record_of
 
     p = parse_options(max_fault_command, option_args(max_fault_command, items))
-    record = _run(max_fault_record, **_without(p, "as_json", "system"))
-    return document(record, p["system"])
+    record = _run(max_fault_record_of, _without(p, "as_json", "system"))
+    return record.document(p["system"])
 
 
 def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
@@ -304,7 +304,8 @@ def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> [r["fault_mm"] for r in doc["rows"]]
     [0.0, 2.0]
     """
-    from ..cli.model import sweep_command, sweep_document, sweep_table
+    from ..cli.model import sweep_command  # the option schema (click types and ranges)
+    from ..model.records import sweep_record_of
 
     rest = [(k, v) for k, v in items if k != "parameter"]
     parameter = [v for k, v in items if k == "parameter"]
@@ -312,18 +313,19 @@ def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
         raise OptionError("parameter: give one swept parameter, e.g. parameter=fault",
                           "parameter")
     p = parse_options(sweep_command, parameter + option_args(sweep_command, rest))
-    table, _ = _run(sweep_table, **_without(p, "as_json", "system", "csv_path", "plot_path"))
-    return sweep_document(table, p["system"])
+    rec = _run(sweep_record_of, _without(p, "as_json", "system", "csv_path", "plot_path", "xlsx",
+                                         "pdf"))
+    return rec.to_dict(p["system"])
 
 
 def _joint_inputs(items: list[tuple[str, str]]) -> tuple[Any, dict[str, Any]]:
     """JointGeometry and vehicle keywords from ``jointride joint``'s options."""
-    from ..cli.model import joint_command
-    from ..cli.options import build_geometry, vehicle_kwargs
+    from ..cli.model import joint_command  # the option schema (click types and ranges)
+    from ..model.records import joint_inputs_of
 
     p = parse_options(joint_command, option_args(joint_command, items))
-    geo, _ = _run(build_geometry, p)
-    return geo, _run(vehicle_kwargs, p)
+    return _run(joint_inputs_of, _without(p, "as_json", "system", "base_road",
+                                          "no_time_domain"))
 
 
 def joint_shape(items: list[tuple[str, str]], periods: int = 2) -> dict[str, Any]:
@@ -368,7 +370,8 @@ def joint_shape(items: list[tuple[str, str]], periods: int = 2) -> dict[str, Any
 def joint_response(items: list[tuple[str, str]], n_points: int = 300) -> dict[str, Any]:
     """The vehicle's frequency response and the joint profile's harmonics at the speed.
 
-    The sprung-mass response ``|Hs|`` (Liu & Wang Eq. 6, physical sign of the tire
+    :func:`jointride.model.response.harmonic_response` of the request's joint.  The
+    sprung-mass response ``|Hs|`` (Liu & Wang Eq. 6, physical sign of the tire
     damping) and its jerk gain ``omega^3 |Hs|``; the profile's harmonic amplitudes
     ``A_n = |c_n|`` (Eqs. 3-4, :func:`jointride.model.spectra.piecewise_linear_coefficients`)
     at the temporal frequencies ``f_n = n v / P``, and each harmonic's jerk amplitude
@@ -397,35 +400,10 @@ def joint_response(items: list[tuple[str, str]], n_points: int = 300) -> dict[st
     >>> len(r["frequency_hz"]), round(r["harmonic_frequency_hz"][0], 4)  # v / P [Hz]
     (5, 4.9273)
     """
-    from ..model.indices import jerk_intensity
-    from ..model.joints import n_harmonics
-    from ..model.spectra import piecewise_linear_coefficients
-    from ..model.vehicle import get_vehicle, sprung_response
+    from ..model.response import harmonic_response
 
     geo, vk = _joint_inputs(items)
-    car = get_vehicle(vk["vehicle"])
-    speed = float(vk["speed"])
-    prof = geo.profile()
-    n = n_harmonics(prof.period)
-    c = piecewise_linear_coefficients(prof, n)
-    fn = np.arange(1, n + 1) * speed / prof.period
-    f = np.geomspace(RESPONSE_HZ[0], max(RESPONSE_HZ[1], float(fn[-1])), max(2, int(n_points)))
-    w = 2.0 * np.pi * f
-    hs = np.abs(sprung_response(car, w))
-    wn = 2.0 * np.pi * fn
-    jerk = np.abs(c) * wn**3 * np.abs(sprung_response(car, wn))
-    return {
-        "frequency_hz": f.tolist(), "hs": hs.tolist(), "jerk_gain_per_s3": (w**3 * hs).tolist(),
-        "harmonic_frequency_hz": fn.tolist(),
-        "harmonic_amplitude_mm": (1e3 * np.abs(c)).tolist(),
-        "harmonic_jerk_m_per_s3": jerk.tolist(),
-        "sigma_j_m_per_s3": jerk_intensity(c, prof.period, speed, car),  # Eq. 9
-        "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": speed,
-        "units": {"frequency_hz": "Hz", "hs": "-", "jerk_gain_per_s3": "1/s^3",
-                  "harmonic_frequency_hz": "Hz", "harmonic_amplitude_mm": "mm",
-                  "harmonic_jerk_m_per_s3": "m/s^3", "sigma_j_m_per_s3": "m/s^3",
-                  "speed_m_per_s": "m/s"},
-    }
+    return harmonic_response(geo, vk["vehicle"], vk["speed"], n_points, RESPONSE_HZ)
 
 
 # --------------------------------------------------------------------------- uploads
@@ -706,7 +684,8 @@ STAGES = {"iri": "computing IRI", "faults": "detecting joints", "plots": "prepar
 
 def _jobs_of(directory: str, form: UploadForm) -> dict[str, Any]:
     """The per-file jobs of ``iri`` and ``faults`` for the form's options (parsed by click)."""
-    from ..cli.profiles import faults_command, iri_command, record_job
+    from ..cli.profiles import faults_command, iri_command  # the option schemas
+    from ..jobs import record_job
 
     iri_args, faults_args = _split_fields(form.fields)
     ip = parse_options(iri_command, ["upload", *iri_args])
@@ -722,7 +701,7 @@ def profile_documents(directory: str, form: UploadForm,
                       ) -> tuple[dict[str, Any], str]:
     """The ``iri --json`` and ``faults --json`` documents of stored uploads, and plot series.
 
-    Runs the commands' own per-file jobs (:func:`jointride.cli.profiles.record_job`)
+    Runs the commands' own per-file jobs (:func:`jointride.jobs.record_job`)
     in this thread, one file after the other (each file: IRI, joints, plot series).
 
     Parameters
@@ -808,7 +787,7 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
     The command is the form field ``report`` (``iri``, the default, or ``faults``); the
     other fields are the options of ``/api/profiles``.  As the command line does
     (:mod:`jointride.cli.reports`): the workbook gathers every file's ``--json`` record
-    and, for up to :data:`jointride.cli.reports.XLSX_PLOT_FILES` files, its plots; the
+    and, for up to :data:`jointride.export.collect.XLSX_PLOT_FILES` files, its plots; the
     PDF is one report per profile (several files: a zip of ``<name>.pdf``, named as
     ``--pdf DIR`` names them).  Records and reports carry the names as uploaded.
 
@@ -840,8 +819,8 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
     import zipfile
 
     from ..batch import BatchResult, run_one
-    from ..cli.profiles import _stem
-    from ..cli.reports import XLSX_PLOT_FILES, WorkbookCollector
+    from ..export.collect import XLSX_PLOT_FILES, WorkbookCollector
+    from ..jobs import _stem
 
     if kind not in REPORT_KINDS:
         raise OptionError(f"kind={kind!r}: expected one of {', '.join(REPORT_KINDS)}", "kind")
