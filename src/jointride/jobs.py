@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .errors import InputError
+from .profiles.records import resample_note, verdict
 from .units import us_key
 
 #: Distance and IRI unit and factor of the text reports, from the one suffix table.
@@ -145,15 +145,9 @@ def _layout_note_lines(profile: Any) -> list[str]:
         lines.append(f"jointride: {profile.source}: distance column {inferred}")
     res = profile.metadata.get("resampled")
     if isinstance(res, dict):
-        lines.append(f"jointride: {profile.source}: {_resample_note(res)}")
+        lines.append(f"jointride: {profile.source}: {resample_note(res)}")
     return lines
 
-
-
-def _resample_note(res: dict[str, Any]) -> str:
-    return (f"resampled from {res['n_stations']} irregular stations (mean interval "
-            f"{res['mean_station_interval_m']:.4g} m, largest {res['max_station_interval_m']:.4g}"
-            f" m) to {res['n_samples']} samples at {res['spacing_m']:.4g} m by {res['method']}")
 
 
 
@@ -330,7 +324,7 @@ class IriJob:
         if not rep.source:
             rep.source = path
         if isinstance(profile.metadata.get("resampled"), dict):
-            rep.notes.append(_resample_note(profile.metadata["resampled"]))
+            rep.notes.append(resample_note(profile.metadata["resampled"]))
         out.n_samples = int(profile.elevation.shape[0]) * len(names)
         if self.text == "full":
             out.text = _iri_text(path, rep, self.units)
@@ -396,24 +390,6 @@ def _iri_plots(
 
 
 
-def _explain(y: Any, dx: float, survey: Any, name: str, contact: float | None,
-             iri: float | None = None) -> dict[str, Any]:
-    """The joint model's reading of a survey (see :mod:`jointride.profiles.survey`), or why not.
-
-    ``iri`` [m/km]: the channel's E1926 IRI when already computed.
-    """
-    from .model.tire import DEFAULT_CONTACT_LENGTH
-    from .profiles.survey import explain_faults
-
-    try:
-        ex = explain_faults(y, dx, survey, channel=name,
-                            contact_length=DEFAULT_CONTACT_LENGTH if contact is None else contact,
-                            iri_measured=iri)
-    except InputError as exc:
-        return {"note": str(exc)}
-    return ex.to_dict()
-
-
 
 def _model_text(m: dict[str, Any], units: str) -> list[str]:
     if "iri_measured_m_per_km" not in m and "iri_measured_in_per_mi" not in m:
@@ -435,23 +411,6 @@ def _model_text(m: dict[str, Any], units: str) -> list[str]:
 
 
 #: The slab length in the detector's jointed-or-not sentence, which it words in metres.
-_VERDICT_SLAB = re.compile(r"slab length of [-+0-9.eE]+ m\b")
-
-
-
-def _verdict(ev: dict[str, Any], units: str) -> str:
-    """The jointed-or-not sentence of a channel's evidence, its slab length in ``units``.
-
-    ``ev`` is the evidence record already in the output units (``slab_length_tested_ft``
-    with ``--units us``, :func:`jointride.units.to_us`); the sentence's number is replaced
-    by that field, so it is the record's value, not one parsed back from the text.
-    """
-    reason = str(ev["reason"])
-    ft = ev.get("slab_length_tested_ft")
-    if units == "us" and ft is not None:
-        reason = _VERDICT_SLAB.sub(f"slab length of {ft:.2f} ft", reason)
-    return reason
-
 
 
 def _fault_text(path: str, per: dict[str, dict[str, Any]], units: str) -> list[str]:
@@ -476,7 +435,7 @@ def _fault_text(path: str, per: dict[str, dict[str, Any]], units: str) -> list[s
             )
         ev = d.get("joint_evidence") or {}
         if ev.get("reason"):
-            lines.append(f"    {_verdict(ev, units)}")
+            lines.append(f"    {verdict(ev, units)}")
         src = d.get("slab_length_source", "")
         if src.startswith("given"):
             lines.append("    (slab length as given by --slab-length, used as a detection hint)")
@@ -492,19 +451,6 @@ def _fault_text(path: str, per: dict[str, dict[str, Any]], units: str) -> list[s
             lines.extend(_model_text(d["model"], units))
     return lines
 
-
-
-def _sections(profile: Any, names: list[str], surveys: dict[str, Any],
-              section_length: float) -> Any:
-    """Section faulting of the wheel paths among ``names`` (:mod:`jointride.profiles.sections`)."""
-    from .profiles.reports import wheel_paths
-    from .profiles.sections import section_faulting
-
-    wp = wheel_paths(names)
-    paths = [wp[0], wp[1]] if wp else names[:1]
-    return section_faulting({n: profile.channel(n) for n in paths}, profile.spacing,
-                            {n: surveys[n] for n in paths if n in surveys}, section_length,
-                            start=profile.start)
 
 
 
@@ -587,66 +533,19 @@ class FaultsJob:
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
-        import pandas as pd
-
         from .batch import _type_name
-        from .profiles.faults import fault_survey
-        from .units import to_us
+        from .profiles.records import faults_record
 
-        slab_length, contact_length, model = self.slab_length, self.contact_length, self.model
         profile, out, names = _open_job_file(self, path)
         path = dict(self.shown).get(path, path)  # from here on, the name to show
-        from .profiles.quality import quality_report, warnings_column
-        from .profiles.segments import channel_iri
-
-        assume_jointed, section_length = self.assume_jointed, self.section_length
-        # each channel's IRI once: the quality checks and the model explanation share it
-        iris: dict[str, Any] = {}
-        for name in names:
-            try:
-                iris[name] = channel_iri(profile.channel(name), profile.spacing, channel=name)
-            except InputError:  # reported by the quality checks and the survey
-                pass
-        qual = quality_report(profile, channels=names, iri=iris)  # said before a long survey
+        rec = faults_record(profile, names, source=path, slab_length=self.slab_length,
+                            model=self.model, contact_length=self.contact_length,
+                            section_length=self.section_length,
+                            assume_jointed=self.assume_jointed)
         if self.text != "none":
-            out.notes += [f"jointride: {path}: warning: {w.message}" for w in qual.warnings]
-        per: dict[str, dict[str, Any]] = {}
-        frames = []
-        joints_for_plot = []
-        surveys: dict[str, Any] = {}
-        for name in names:
-            try:
-                survey = fault_survey(profile.channel(name), profile.spacing,
-                                      slab_length=slab_length, assume_jointed=assume_jointed)
-            except InputError as exc:  # one unusable channel does not lose the others
-                per[name] = {"channel": name, "error": f"channel {name!r}: {exc}"}
-                continue
-            per[name] = survey.summary(profile.start, name, slab_length is not None)
-            surveys[name] = survey
-            if model:
-                ch_iri = iris.get(name)
-                known = None if ch_iri is None or ch_iri.n_dropout or not ch_iri.valid else (
-                    float(ch_iri.iri))
-                per[name]["model"] = _explain(profile.channel(name), profile.spacing, survey,
-                                              name, contact_length, known)
-            frame = survey.to_frame()
-            frame["position_m"] = frame["position_m"] + profile.start
-            frame = frame.drop(columns=[c for c in ("fault_m",) if c in frame.columns])
-            frame.insert(0, "channel", name)
-            frame.insert(0, "source", path)
-            frames.append(frame)
-            joints_for_plot.append(survey.joints + profile.start)
-        if not frames:
-            raise InputError("; ".join(d["error"] for d in per.values()))
+            out.notes += [f"jointride: {path}: warning: {w.message}"
+                          for w in rec.quality.warnings]
         out.n_samples = int(profile.elevation.shape[0]) * len(names)
-        doc: dict[str, Any] = {"source": path, "start_m": float(profile.start), "channels": per,
-                               **qual.to_dict()}
-        if isinstance(profile.metadata.get("resampled"), dict):
-            doc["resampled"] = _resample_note(profile.metadata["resampled"])
-        sec = None
-        if section_length is not None:
-            sec = _sections(profile, names, surveys, section_length)
-            doc["sections"] = sec.to_dict()
         if self.pdf:
             try:
                 from .export.pdf import faults_pdf
@@ -654,16 +553,11 @@ class FaultsJob:
                 from .units import MM_PER_M
 
                 out.reports["pdf"] = faults_pdf(
-                    profile, doc, units=self.units,
+                    profile, rec.record, units=self.units,
                     thresholds=[t / MM_PER_M for t in FAULT_THRESHOLDS_MM[:1]])
             except Exception as exc:  # as for the plots: the results still print
                 out.output_errors.append(f"pdf: {_type_name(exc)}: {exc}")
-        if self.units == "us":
-            doc = to_us(doc)
-            for d in doc["channels"].values():  # the verdict sentence's slab length too
-                ev = d.get("joint_evidence") or {}
-                if ev.get("reason"):
-                    ev["reason"] = _verdict(ev, self.units)
+        doc = rec.to_dict(self.units)
         if self.text == "full":
             out.text = _fault_text(path, doc["channels"], self.units)
             if "sections" in doc:
@@ -673,13 +567,9 @@ class FaultsJob:
         if self.record:
             out.record = doc
         if self.tables:
-            frame = pd.concat(frames, ignore_index=True)
-            frame["warnings"] = warnings_column(qual.warnings)
-            out.tables["joints"] = to_us(frame) if self.units == "us" else frame
-            if sec is not None:
-                sec_frame = sec.to_frame()
-                sec_frame.insert(0, "source", path)
-                out.tables["sections"] = to_us(sec_frame) if self.units == "us" else sec_frame
+            out.tables["joints"] = rec.to_frame(self.units)
+            if rec.sections is not None:
+                out.tables["sections"] = rec.sections_frame(self.units)
         if self.plot:
             try:
                 from .plotting.measured import plot_profile, png_bytes
@@ -689,14 +579,13 @@ class FaultsJob:
                     profile.distance,
                     profile.elevation[:, idx],
                     labels=names,
-                    joints=joints_for_plot[0] if joints_for_plot else None,
+                    joints=rec.joints[0] if rec.joints else None,
                     units=self.units,
                 )
                 out.files = {"joints": png_bytes(ax.figure)}
             except Exception as exc:  # e.g. a channel name matplotlib cannot typeset
                 out.output_errors.append(f"plot: {_type_name(exc)}: {exc}")
         return out
-
 
 
 def _fault_compact(path: str, per: dict[str, dict[str, Any]], units: str) -> str:

@@ -440,7 +440,21 @@ def evaluate_profile(
     )
 
 
-def evaluate_joint(geometry: JointGeometry, **kwargs: Any) -> JointResult:
+def evaluate_joint(
+    geometry: JointGeometry,
+    *,
+    vehicle: str | QuarterCar = "golden-car",
+    speed: float = e1926.IRI_SPEED,
+    iri_vehicle: str | QuarterCar = "golden-car",
+    iri_speed: float = e1926.IRI_SPEED,
+    sigma_j0: float | None = None,
+    beta: float = indices.BETA,
+    time_domain: bool = True,
+    max_frequency: float = MAX_FREQUENCY,
+    tire_pressure: float | None = None,
+    wheel_load: float | None = None,
+    tire_width: float | None = None,
+) -> JointResult:
     """IRI (three ways), sigma_J and PSI of a periodically jointed pavement.
 
     Parameters
@@ -460,6 +474,16 @@ def evaluate_joint(geometry: JointGeometry, **kwargs: Any) -> JointResult:
         Eq. 10 slope.
     time_domain : bool
         Also run the E1926 time-domain simulation (``iri_e1926``).
+    max_frequency : float
+        Highest spatial frequency of the Fourier series. [cycles/m]
+    tire_pressure : float, optional
+        Inflation pressure [Pa]: when any of the tire inputs is given, the contact
+        length is ``W / (p b)`` (:func:`jointride.model.tire.contact_length`, defaults
+        4 kN and 0.16 m) instead of ``geometry.contact_length``.
+    wheel_load : float, optional
+        Wheel load W. [N]
+    tire_width : float, optional
+        Tread contact width b. [m]
 
     Returns
     -------
@@ -474,8 +498,24 @@ def evaluate_joint(geometry: JointGeometry, **kwargs: Any) -> JointResult:
     >>> r = evaluate_joint(JointGeometry(4.5, 0.010, 0.003), time_domain=False)
     >>> round(r.iri_exact_ma, 3), round(r.sigma_j, 2), round(r.psi, 2)
     (1.453, 19.17, 3.03)
+
+    With the contact length of a 220 kPa tire (4 kN, 0.16 m: 114 mm):
+
+    >>> r = evaluate_joint(JointGeometry(4.5, 0.010, 0.003), tire_pressure=220e3,
+    ...                    time_domain=False)
+    >>> round(r.inputs["contact_length_m"], 4)
+    0.1136
     """
-    result = evaluate_profile(geometry.profile(), **kwargs)
+    if any(v is not None for v in (tire_pressure, wheel_load, tire_width)):
+        import dataclasses
+
+        from .tire import tire_inputs
+
+        wc = tire_inputs(tire_pressure, wheel_load, tire_width).contact_length
+        geometry = dataclasses.replace(geometry, contact_length=wc)
+    result = evaluate_profile(geometry.profile(), vehicle=vehicle, speed=speed,
+                              iri_vehicle=iri_vehicle, iri_speed=iri_speed, sigma_j0=sigma_j0,
+                              beta=beta, time_domain=time_domain, max_frequency=max_frequency)
     geo = {f"{k}_m" if k != "pattern" else k: v for k, v in geometry.to_dict().items()}
     result.inputs = {**geo, **result.inputs}
     return result

@@ -31,16 +31,16 @@ import numpy as np
 
 from ..checks import RANGES, check_range
 from ..errors import InputError
-from ..units import UNITS, document, parse_number, parse_quantity, to_us
+from ..units import document, parse_number, parse_quantity, to_us
 from .baseroad import BaseRoad
 from .geometry import JointGeometry
 from .indices import BETA, SIGMA_J0, sigma_j_from_psi
 from .tire import (
-    DEFAULT_TIRE_PRESSURE,
     DEFAULT_TIRE_RADIUS,
     DEFAULT_TIRE_WIDTH,
     DEFAULT_WHEEL_LOAD,
-    contact_length,
+    TireInputs,
+    tire_inputs,
 )
 from .vehicle import QuarterCar
 
@@ -109,36 +109,6 @@ class Record:
         return pd.DataFrame([self.to_dict(units)])
 
 
-@dataclass(frozen=True)
-class TireInputs:
-    """The tire inputs of a contact length (:func:`jointride.model.tire.contact_length`).
-
-    Attributes
-    ----------
-    tire_pressure : float
-        Inflation pressure. [Pa]
-    wheel_load : float
-        Wheel load. [N]
-    tire_width : float
-        Tread contact width. [m]
-    """
-
-    tire_pressure: float
-    wheel_load: float
-    tire_width: float
-
-    def to_dict(self) -> dict[str, float]:
-        """The record keys: ``tire_pressure_kpa``, ``wheel_load_n``, ``tire_width_mm``.
-
-        Returns
-        -------
-        dict
-        """
-        return {"tire_pressure_kpa": self.tire_pressure / UNITS["pressure"]["kPa"],
-                "wheel_load_n": self.wheel_load,
-                "tire_width_mm": self.tire_width / UNITS["length"]["mm"]}
-
-
 def joint_geometry(slab_length: float = 4.5, joint_width: float = 0.010, fault: float = 0.0,
                    pattern: str = "staircase", *, contact_length: float | None = None,
                    tire_pressure: float | None = None, wheel_load: float | None = None,
@@ -191,14 +161,8 @@ def joint_geometry(slab_length: float = 4.5, joint_width: float = 0.010, fault: 
         raise InputError("contact_length: give either a contact length or "
                          "tire_pressure/wheel_load/tire_width, not both")
     if wc is None:
-        p = DEFAULT_TIRE_PRESSURE if tire_pressure is None else tire_pressure
-        w = DEFAULT_WHEEL_LOAD if wheel_load is None else wheel_load
-        b = DEFAULT_TIRE_WIDTH if tire_width is None else tire_width
-        for name, value in (("tire_pressure", p), ("wheel_load", w), ("tire_width", b)):
-            if value <= 0:
-                raise InputError(f"{name}={value!r}: expected a value > 0")
-        wc = _contact_length(p, w, b)
-        tire = TireInputs(p, w, b)
+        tire = tire_inputs(tire_pressure, wheel_load, tire_width)
+        wc = tire.contact_length
     for name, value in (("slab_length", slab_length), ("joint_width", joint_width),
                         ("contact_length", wc)):
         if value <= 0:
@@ -209,9 +173,6 @@ def joint_geometry(slab_length: float = 4.5, joint_width: float = 0.010, fault: 
                         contact_length=wc, pattern=pattern,
                         tire_radius=DEFAULT_TIRE_RADIUS if tire_radius is None else tire_radius)
     return geo, tire
-
-
-_contact_length = contact_length  # the parameter of joint_geometry shadows the function
 
 
 #: The custom quarter car's parameters (per unit sprung mass, Liu & Wang Eq. 6).

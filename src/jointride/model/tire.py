@@ -18,6 +18,8 @@ Contact length W / (p b) of the default car tire, 4 kN at 220 kPa over 0.16 m:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -150,3 +152,69 @@ def envelope_gain(k: ArrayLike, contact: float = DEFAULT_CONTACT_LENGTH) -> NDAr
         Gain, 1 at k = 0. [-]
     """
     return np.sinc(np.asarray(k, dtype=float) * contact / (2.0 * np.pi))
+
+
+@dataclass(frozen=True)
+class TireInputs:
+    """The tire inputs of a contact length (:func:`jointride.model.tire.contact_length`).
+
+    Attributes
+    ----------
+    tire_pressure : float
+        Inflation pressure. [Pa]
+    wheel_load : float
+        Wheel load. [N]
+    tire_width : float
+        Tread contact width. [m]
+    """
+
+    tire_pressure: float
+    wheel_load: float
+    tire_width: float
+
+    @property
+    def contact_length(self) -> float:
+        """``wc = W / (p b)`` (:func:`contact_length`). [m]"""
+        return contact_length(self.tire_pressure, self.wheel_load, self.tire_width)
+
+    def to_dict(self) -> dict[str, float]:
+        """The record keys: ``tire_pressure_kpa``, ``wheel_load_n``, ``tire_width_mm``.
+
+        Returns
+        -------
+        dict
+        """
+        return {"tire_pressure_kpa": self.tire_pressure / 1e3,
+                "wheel_load_n": self.wheel_load,
+                "tire_width_mm": self.tire_width / 1e-3}
+
+
+def tire_inputs(tire_pressure: float | None = None, wheel_load: float | None = None,
+                tire_width: float | None = None) -> TireInputs:
+    """The tire inputs, defaults filled in (220 kPa, 4 kN, 0.16 m) and checked > 0.
+
+    Parameters
+    ----------
+    tire_pressure : float, optional
+        Inflation pressure p. [Pa]
+    wheel_load : float, optional
+        Wheel load W. [N]
+    tire_width : float, optional
+        Tread contact width b. [m]
+
+    Returns
+    -------
+    TireInputs
+
+    Raises
+    ------
+    InputError
+        A value <= 0 (the message names the parameter).
+    """
+    p = DEFAULT_TIRE_PRESSURE if tire_pressure is None else tire_pressure
+    w = DEFAULT_WHEEL_LOAD if wheel_load is None else wheel_load
+    b = DEFAULT_TIRE_WIDTH if tire_width is None else tire_width
+    for name, value in (("tire_pressure", p), ("wheel_load", w), ("tire_width", b)):
+        if not value > 0:
+            raise InputError(f"{name}={value!r}: expected a value > 0")
+    return TireInputs(p, w, b)
