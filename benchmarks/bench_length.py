@@ -92,7 +92,7 @@ def child(kind: str, length_km: float) -> dict[str, float]:
     # warm-up: every compiled kernel loaded (long profiles use the parallel ones, which
     # the 300 m profile below does not reach) and the caches filled, so that neither
     # compilation nor loading is part of the measurement
-    from jointride.standards.e1926 import warm_up
+    from jointride.jit import warm_up
 
     warm_up(quiet=True)
     w_elev, w_joints = build_profile(300.0, seed=2)

@@ -870,9 +870,7 @@ class Progress:
         if self._bar is not None:
             self._bar.write(line, file=sys.stderr if err else sys.stdout)
         else:
-            import click
-
-            click.echo(line, err=err)
+            print(line, file=sys.stderr if err else sys.stdout, flush=True)
 
     def close(self) -> None:
         """Remove the bar."""

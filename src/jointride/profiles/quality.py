@@ -717,7 +717,7 @@ def _parse_value(raw: Any) -> tuple[float, str | None, float]:
 
 
 def _channel_for(suffix: str, channels: list[str]) -> str | None:
-    from .reports import wheel_paths
+    from .channels import wheel_paths
 
     s = suffix.strip("_").upper()
     for name in channels:

@@ -93,7 +93,7 @@ def _explain(y: Any, dx: float, survey: Any, name: str, contact: float | None,
 def _sections(profile: Any, names: list[str], surveys: dict[str, Any],
               section_length: float) -> Any:
     """Section faulting of the wheel paths among ``names`` (:mod:`jointride.profiles.sections`)."""
-    from .reports import wheel_paths
+    from .channels import wheel_paths
     from .sections import section_faulting
 
     wp = wheel_paths(names)

@@ -164,7 +164,7 @@ def has_compiled_code(disp: Any) -> bool:
         return False
 
 
-#: Set by :func:`warm_up` while it compiles: ``True`` forces the compiled kernels.
+#: Set by :func:`compile_kernels` while it compiles: ``True`` forces the compiled kernels.
 _FORCE: bool | None = None
 
 
@@ -190,7 +190,7 @@ class compiled_engine:  # noqa: N801 - used as a context manager, like a functio
 
 
 def jit_forced() -> bool | None:
-    """``True``/``False`` when compiled kernels are forced on/off (:func:`warm_up`,
+    """``True``/``False`` when compiled kernels are forced on/off (:func:`compile_kernels`,
     ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice)."""
     if _FORCE is not None:
         return _FORCE
@@ -203,7 +203,8 @@ def use_compiled_parser(size: int) -> bool:
 
     Yes when forced (:func:`jit_forced`), for blocks of :data:`PARSE_JIT_MIN_BYTES`
     or more, when the parser module is already imported in this process (by
-    :func:`warm_up`, a long file, the ERD writer or a caller that uses it directly),
+    :func:`jointride.jit.warm_up`, a long file, the ERD writer or a caller that uses it
+    directly),
     or for blocks of :data:`PARSE_CACHED_MIN_BYTES` or more when it is in the disk
     cache; otherwise the reference (pandas) parser reads the block, with the same values.
     """
@@ -265,41 +266,32 @@ def _use_jit(n: int, engine: str, probe: Any = None) -> bool:
     return n >= JIT_MIN_INTERVALS
 
 
-def warm_up(quiet: bool = False) -> float:
-    """Compile (or load from the disk cache) every kernel a measured profile needs. [s]
+def compile_kernels(elevation: Any, dx: float, jerk_models: list[tuple]) -> None:
+    """Compile (or load from the disk cache) the E1926 and jerk kernels. [-]
 
-    Runs the profile parser, the E1926 kernels (sequential and chunked, totals and
-    block sums, contiguous and strided elevations) and the jerk kernels once on a
-    short synthetic two-channel ERD file, with the argument types of real calls, so
-    that later calls on files of any size use the compiled kernels without a pause.
-    Worth it before a batch of many small files; a no-op cost (~0.5 s of loading)
-    once cached.  Returns the time taken.
+    Runs the sequential and chunked E1926 kernels (totals and block sums) on each
+    column of ``elevation`` (a strided and a contiguous one: both layouts of real
+    calls) and the jerk kernels on each model of ``jerk_models``
+    (:func:`jointride.profiles.jerk._jerk_setup` tuples, one per column), with the
+    compiled engine forced.  :func:`jointride.jit.warm_up` calls it.
+
+    Parameters
+    ----------
+    elevation : ndarray (n, 2)
+        Two profile channels. [m]
+    dx : float
+        Sample interval. [m]
+    jerk_models : list of tuple
+        The jerk simulation's inputs, one per channel.
     """
-    import tempfile
-    import time
-    from pathlib import Path
-
     global _FORCE
-    from ..io import read_profile, write_profile
-    from ..profile import Profile
-    from ..profiles.jerk import _jerk_setup
     from . import e1926
 
-    t0 = time.perf_counter()
-    if not quiet:
-        print("jointride: preparing the compiled kernels (once per install)", file=sys.stderr)
     old, _FORCE = _FORCE, True
     try:
-        dx = 0.025
-        n = 120_000  # > 2 MB of text: the parser's multi-chunk (parallel) path too
-        t = np.arange(n) * dx
-        two = np.stack([1e-3 * np.sin(t), 1e-3 * np.cos(0.7 * t)], axis=1)
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "warm.erd"
-            write_profile(Profile(two * 1000.0, dx, ["left", "right"]), path)
-            prof = read_profile(path)
         st, pr = e1926.transition_matrices(dx)
-        for y in (prof.elevation[:, 0], np.ascontiguousarray(prof.elevation[:, 1])):
+        for y, model in zip((elevation[:, 0], np.ascontiguousarray(elevation[:, 1])),
+                            jerk_models, strict=True):
             z0 = e1926.initial_state(y, dx)
             abs_rate_sum(y, dx, st, pr, z0, fast=False, engine="jit")
             abs_rate_block_sums(y, dx, st, pr, z0, 40, fast=False, engine="jit")
@@ -310,14 +302,12 @@ def warm_up(quiet: bool = False) -> float:
             for pool in (True, False):  # the pool kernel and the one-group kernel
                 _run_chunked(base, 1, 8, 0, np.zeros(1), parallel=pool)
                 _run_chunked(base, 1, 8, 40, out, parallel=pool)
-            model = _jerk_setup(y, dx, 80.0 / 3.6, "liu-wang")
             jerk_square_sum(*model, start=1, fast=False, engine="jit")
             z, dtf, phi, f0, f1, c, d, e, x0, gam = model
             with PARALLEL_LOCK:
                 jit._jerk_chunked(z, dtf, phi, f0, f1, c, d, e, x0, gam, 1, 1, 8)
     finally:
         _FORCE = old
-    return time.perf_counter() - t0
 
 
 # ---------------------------------------------------------------------------

@@ -19,9 +19,10 @@ World Bank Technical Paper 46):
 Functions here work on one profile held as a NumPy array; the fast kernels in
 :mod:`jointride.standards._kernel` give the same numbers at memory speed.  This
 module is the one public door to them: :func:`abs_rate_sum`,
-:func:`abs_rate_block_sums`, :func:`jerk_square_sum`, :func:`jerk_loop`,
-:func:`warm_up` and the parser switches are imported from here, never from
-``_kernel`` (which compiles with numba on first use only).
+:func:`abs_rate_block_sums`, :func:`jerk_square_sum`, :func:`jerk_loop` and the
+parser switches are imported from here, never from ``_kernel`` (which compiles with
+numba on first use only).  Compiling everything ahead of a batch is
+:func:`jointride.jit.warm_up`, the JIT policy's module.
 """
 
 from __future__ import annotations
@@ -34,7 +35,6 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import as_elevation
 from ..checks import check_spacing as _check_spacing
 from ..errors import InputError
-from ..model.vehicle import PRESETS, QuarterCar, get_vehicle, state_space
 from ._kernel import _linear_states as linear_states  # noqa: F401  (exact blocked states)
 from ._kernel import (  # noqa: F401  (the public door to the kernels, module notes)
     abs_rate_block_sums,
@@ -44,8 +44,8 @@ from ._kernel import (  # noqa: F401  (the public door to the kernels, module no
     jerk_square_sum,
     jit_forced,
     use_compiled_parser,
-    warm_up,
 )
+from .quarter_car import PRESETS, QuarterCar, get_vehicle, state_space
 
 #: IRI reference speed, ASTM E1926 clause 3.1.4. [m/s]
 IRI_SPEED = 80.0 / 3.6
@@ -170,7 +170,7 @@ def discretise(vehicle: str | QuarterCar, dt: float) -> tuple[NDArray, NDArray, 
     ``x[k+1] = PHI x[k] + F0 u[k] + F1 r[k]`` with ``r[k] = (u[k+1] - u[k]) / dt``:
     the exponential of ``[[A dt, B dt, 0], [0, 0, dt], [0, 0, 0]]`` (Franklin,
     Powell & Workman, *Digital Control of Dynamic Systems*, 3rd ed., 6.3), with
-    ``A, B`` of :func:`jointride.model.vehicle.state_space`.  ``PHI = e^{A dt}`` and
+    ``A, B`` of :func:`jointride.standards.quarter_car.state_space`.  ``PHI = e^{A dt}`` and
     ``F0 = A^-1 (PHI - I) B`` are E1926's ST and PR (input the slope, held over
     the interval, clause 8.3); the jerk simulation of measured profiles
     (:mod:`jointride.profiles.jerk`, input the elevation) uses all three.
