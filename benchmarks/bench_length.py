@@ -84,15 +84,14 @@ def _peak_rss_bytes() -> int:
 
 def child(kind: str, length_km: float) -> dict[str, float]:
     """One measurement, in this process: returns seconds and bytes."""
-    from jointride.profile import Profile
-    from jointride.profiles.faults import fault_survey
-    from jointride.profiles.reports import roughness_report
-    from jointride.profiles.survey import explain_faults
-
     # warm-up: every compiled kernel loaded (long profiles use the parallel ones, which
     # the 300 m profile below does not reach) and the caches filled, so that neither
     # compilation nor loading is part of the measurement
     from jointride.jit import warm_up
+    from jointride.profile import Profile
+    from jointride.profiles.faults import fault_survey
+    from jointride.profiles.reports import roughness_report
+    from jointride.profiles.survey import explain_faults
 
     warm_up(quiet=True)
     w_elev, w_joints = build_profile(300.0, seed=2)

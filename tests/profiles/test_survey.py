@@ -194,10 +194,10 @@ def test_long_profile_survey_and_explanation_are_linear():
     (tracemalloc) against the data."""
     import tracemalloc
 
+    from jointride.jit import warm_up
     from jointride.model.joints import steady_state_iri
     from jointride.model.tire import DEFAULT_CONTACT_LENGTH
     from jointride.profiles.jerk import jerk_psi
-    from jointride.jit import warm_up
 
     dx = 0.025
     # warm-up: compiled kernels and caches are not the profile's memory. The 10 km profile
