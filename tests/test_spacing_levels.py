@@ -2,7 +2,7 @@
 
 Three levels, used in three places: a file's interval (io.text.check_spacing, refused),
 the --spacing/--resample options (checks.RANGES["spacing"], refused) and the quality
-warning (profiles.quality.check_spacing).  The bounds are the documented ones
+warning (profiles.quality.spacing_warnings).  The bounds are the documented ones
 (docs/options.md); the behaviour at each bound is that of before the table.
 """
 
@@ -75,7 +75,7 @@ def test_a_file_between_the_levels_is_read_with_a_warning(tmp_path):
     # 2 m: a file may give it (<= 1 km), but it is outside what profilers use (> 1 m)
     prof = read_profile(_erd(tmp_path / "coarse.erd", 2.0))
     assert prof.spacing == 2.0
-    warned = quality.check_spacing(prof.spacing)
+    warned = quality.spacing_warnings(prof.spacing)
     assert [w.code for w in warned] == ["spacing"] and "above 1 m" in warned[0].message
     with pytest.raises(FormatError, match="STEP"):
         read_profile(_erd(tmp_path / "wild.erd", 2000.0))
@@ -84,7 +84,7 @@ def test_a_file_between_the_levels_is_read_with_a_warning(tmp_path):
 @pytest.mark.parametrize("spacing, warns", [(0.0009, True), (0.001, False), (0.025, False),
                                             (1.0, False), (1.1, True)])
 def test_warning_level(spacing, warns):
-    assert bool(quality.check_spacing(spacing)) is warns
+    assert bool(quality.spacing_warnings(spacing)) is warns
 
 
 @pytest.mark.parametrize("value, refused", [("20m", True), ("0.0005mm", True), ("10m", False),

@@ -202,3 +202,19 @@ def test_units_module_does_not_load_click():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_result_unit_tables_come_from_the_key_names():
+    """The analyses' ``units`` maps are units_map of their keys (two PSD labels say more)."""
+    from jointride.profiles import compare, grinding, profilograph, psd, straightedge
+    from jointride.units import key_unit
+
+    for table in (psd.SPECTRUM_UNITS, straightedge.STRAIGHTEDGE_UNITS,
+                  profilograph.PROFILOGRAPH_UNITS, compare.UNITS, grinding.UNITS):
+        for key, unit in table.items():
+            if key not in ("psd_elevation_m3", "psd_slope_m", "correlation"):
+                assert unit == key_unit(key), key
+    assert psd.SPECTRUM_UNITS["psd_elevation_m3"] == "m^3 (m^2 per cycle/m)"
+    assert straightedge.STRAIGHTEDGE_UNITS["deviation_mm"] == "mm"
+    assert profilograph.PROFILOGRAPH_UNITS["profile_index_mm_per_km"] == "mm/km"
+    assert grinding.UNITS["area_m2_per_km"] == "m^2/km"

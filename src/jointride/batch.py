@@ -873,7 +873,7 @@ class Progress:
             print(line, file=sys.stderr if err else sys.stdout, flush=True)
 
     def close(self) -> None:
-        """Remove the bar."""
+        """Remove the bar (the progress line on stderr), if one is shown."""
         if self._bar is not None:
             self._bar.close()
             self._bar = None

@@ -383,7 +383,7 @@ class SpacingLevel:
 #: ``"file"`` (a file's interval outside is refused, :func:`jointride.io.text.check_spacing`),
 #: ``"option"`` (``--spacing``/``--resample`` outside are refused, :data:`RANGES` ``["spacing"]``)
 #: and ``"warning"`` (a profile outside is processed with a quality warning,
-#: :func:`jointride.profiles.quality.check_spacing`).
+#: :func:`jointride.profiles.quality.spacing_warnings`).
 SPACING_LEVELS: dict[str, SpacingLevel] = {
     "file": SpacingLevel(
         1e-6, 1e3, "the file is refused (FormatError naming the file, line and field)",

@@ -110,12 +110,12 @@ def test_too_small_iri_names_the_larger_unit() -> None:
      (1.5e-4, "m", None, None)],  # nothing brings 0.15 mm into range by a unit
 )
 def test_spacing_outside_profiler_range(dx, unit, suggested, alt) -> None:
-    (w,) = quality.check_spacing(dx, unit)
+    (w,) = quality.spacing_warnings(dx, unit)
     assert w.code == "spacing" and w.details["spacing_m"] == dx
     assert w.details.get("suggested_distance_unit") == suggested
     if alt is not None:
         assert w.details["spacing_if_suggested_m"] == pytest.approx(alt)
-    assert quality.check_spacing(0.025) == [] and quality.check_spacing(0.3048 / 4) == []
+    assert quality.spacing_warnings(0.025) == [] and quality.spacing_warnings(0.3048 / 4) == []
 
 
 def test_xunits_mm_file_is_flagged(tmp_path) -> None:

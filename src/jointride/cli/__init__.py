@@ -42,7 +42,18 @@ _register()
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the CLI; one line on stderr and exit 2 for bad input."""
+    """Entry point: run the CLI; one line on stderr and exit 2 for bad input.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`jointride.batch.EXIT_STATUS_HELP`).
+    """
     try:
         cli.main(args=argv, prog_name="jointride", standalone_mode=False)
     except click.exceptions.Exit as exc:

@@ -31,7 +31,7 @@ from ..jobs import _open_job_file
 from ..plotting.measured import png_bytes
 from ..units import FT, MI, parse_quantity, to_us, units_map
 from .options import Quantity
-from .profiles import _positive, _run_job, batch_options, file_options
+from .profiles import _positive_callback, _run_job, batch_options, file_options
 
 
 def _finish(record: dict[str, Any], units: str) -> dict[str, Any]:
@@ -131,7 +131,16 @@ class ChannelJob:
     def frame(self, path: str, results: list[Any]) -> Any:
         """The file's table rows in SI (``source`` first), or None for no rows.
 
-        The parameters are those of :meth:`document`; returns a pandas.DataFrame or None.
+        Parameters
+        ----------
+        path : str
+            The input file.
+        results : list
+            The analyses of its channels (:meth:`analyse`).
+
+        Returns
+        -------
+        pandas.DataFrame or None
         """
         import pandas as pd
 
@@ -226,6 +235,19 @@ def _compact(doc: dict[str, Any], part: Any) -> str:
 
 
 def _psd_text(d: dict[str, Any], units: str) -> list[str]:
+    """The full text report of one file's record (:meth:`ChannelJob.lines`).
+
+    Parameters
+    ----------
+    d : dict
+        The file's record, in the output units.
+    units : {"si", "us"}
+        The output units.
+
+    Returns
+    -------
+    list of str
+    """
     lines = [f"{d['source']}:"]
     e_u, s_u = ("in", "in/mi") if units == "us" else ("mm", "m/km")
     e_k, s_k = ("_in", "_in_per_mi") if units == "us" else ("_mm", "_m_per_km")
@@ -296,7 +318,7 @@ class PsdJob(ChannelJob):
     "Write log-log PNGs of the elevation PSD (with the ISO 8608 classes) and slope PSD.",
 )
 @click.option("--segment-length", type=Quantity("length", limits=RANGES["segment_length"]),
-              default=None, callback=_positive,
+              default=None, callback=_positive_callback,
               help="Welch segment length with unit, e.g. 200m [default: 200 m or half the "
               "profile, the shorter].")
 @click.option("--overlap", type=click.FloatRange(0.0, 0.9), default=0.5, show_default=True,
@@ -319,6 +341,19 @@ def psd_command(files: tuple[str, ...], segment_length: float | None, overlap: f
 
 
 def _se_text(d: dict[str, Any], units: str) -> list[str]:
+    """The full text report of one file's record (:meth:`ChannelJob.lines`).
+
+    Parameters
+    ----------
+    d : dict
+        The file's record, in the output units.
+    units : {"si", "us"}
+        The output units.
+
+    Returns
+    -------
+    list of str
+    """
     lu, du = ("ft", "in") if units == "us" else ("m", "mm")
     lk, dk = ("_ft", "_in") if units == "us" else ("_m", "_mm")
     lines = [f"{d['source']}:"]
@@ -405,13 +440,13 @@ class StraightedgeJob(ChannelJob):
     "Write a PNG of the deviation along each profile into this directory.",
 )
 @click.option("--length", "se_length", type=Quantity("length"), default=None,
-              callback=_positive,
+              callback=_positive_callback,
               help="Straightedge length with unit, e.g. 3m or 10ft [default: 3m, or 10ft with "
               "--units us].")
 @click.option("--threshold", type=Quantity("length"), default=None,
               help="List the places where the deviation exceeds this, e.g. 3mm or 0.125in "
               "[default: none listed; specifications differ].")
-@click.option("--step", type=Quantity("length"), default=None, callback=_positive,
+@click.option("--step", type=Quantity("length"), default=None, callback=_positive_callback,
               help="Distance between placements [default: every sample, a rolling "
               "straightedge]; half the length for a hand straightedge moved by half its length.")
 @batch_options
@@ -460,6 +495,19 @@ def _non_negative_length(ctx: Any, param: Any, value: Any) -> Any:
 
 
 def _pg_text(d: dict[str, Any], units: str) -> list[str]:
+    """The full text report of one file's record (:meth:`ChannelJob.lines`).
+
+    Parameters
+    ----------
+    d : dict
+        The file's record, in the output units.
+    units : {"si", "us"}
+        The output units.
+
+    Returns
+    -------
+    list of str
+    """
     us = units == "us"
     lu, pu = ("ft", "in/mi") if us else ("m", "mm/km")
     lk, pk, bk = ("_ft", "_in_per_mi", "_in") if us else ("_m", "_mm_per_km", "_mm")
@@ -551,7 +599,7 @@ class ProfilographJob(ChannelJob):
 @click.option("--blanking-band", type=Quantity("length"), default="0.2in", show_default=True,
               callback=_non_negative_length, help="Blanking band width, e.g. 0.2in, 5mm or 0mm.")
 @click.option("--segment-length", type=Quantity("length", limits=RANGES["segment_length"]),
-              default=None, callback=_positive,
+              default=None, callback=_positive_callback,
               help="Profile Index per segment of this length [default: 0.1km, or 0.1mi with "
               "--units us].")
 @click.option("--support-offsets", default="-12.5ft,12.5ft", show_default=True,
@@ -568,7 +616,7 @@ class ProfilographJob(ChannelJob):
 @click.option("--bump-height", type=Quantity("length"), default="0.4in", show_default=True,
               callback=_non_negative_length, help="Bump template offset.")
 @click.option("--bump-span", type=Quantity("length"), default="25ft", show_default=True,
-              callback=_positive, help="Bump template span.")
+              callback=_positive_callback, help="Bump template span.")
 @batch_options
 def profilograph_command(files: tuple[str, ...], blanking_band: float,
                          segment_length: float | None, support_offsets: tuple[float, ...],

@@ -62,6 +62,22 @@ class Quantity(click.ParamType):
         self.limits = limits
 
     def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        """Convert a command-line value (click's ``ParamType.convert``).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+        param : click.Parameter or None
+            The option, for the message.
+        ctx : click.Context or None
+            The context, for the message.
+
+        Returns
+        -------
+        float
+            The value (SI for a quantity).
+        """
         if isinstance(value, float):
             si = value
         else:
@@ -95,6 +111,22 @@ class Number(click.ParamType):
         self.limits = limits
 
     def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        """Convert a command-line value (click's ``ParamType.convert``).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+        param : click.Parameter or None
+            The option, for the message.
+        ctx : click.Context or None
+            The context, for the message.
+
+        Returns
+        -------
+        float
+            The value (SI for a quantity).
+        """
         if isinstance(value, float):
             number = value
         else:
@@ -122,6 +154,21 @@ class Count(click.ParamType):
         self.limits = limits
 
     def convert(self, value: Any, param: Any, ctx: Any) -> int:
+        """Convert a command-line value (click's ``ParamType.convert``).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+        param : click.Parameter or None
+            The option, for the message.
+        ctx : click.Context or None
+            The context, for the message.
+
+        Returns
+        -------
+        int
+        """
         if isinstance(value, int) and not isinstance(value, bool):
             number = value
         else:

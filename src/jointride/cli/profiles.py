@@ -42,7 +42,7 @@ from .options import Quantity
 from .reports import report_options
 
 
-def _positive(ctx: Any, param: Any, value: Any) -> Any:
+def _positive_callback(ctx: Any, param: Any, value: Any) -> Any:
     if value is not None and not (value > 0 and math.isfinite(value)):
         unit = getattr(param.type, "kind", "") if param is not None else ""
         si = {"length": " m", "speed": " m/s", "roughness": " m/km"}.get(unit, "")
@@ -60,7 +60,7 @@ def _writable(ctx: Any, param: Any, value: Any) -> Any:
     return value
 
 
-def _non_negative(ctx: Any, param: Any, value: Any) -> Any:
+def _non_negative_callback(ctx: Any, param: Any, value: Any) -> Any:
     if value is not None and not (value >= 0 and math.isfinite(value)):
         raise click.BadParameter(f"{value!r}: expected a value >= 0", ctx=ctx, param=param)
     return value
@@ -133,6 +133,16 @@ def file_options(channel_help: str, csv_help: str, units_help: str, plot_help: s
     Also the file-layout options of CSV/text files (--spacing, --distance-column,
     --columns, --delimiter, --resample): they are taken out of the command's
     arguments and kept in the click context, where :func:`_file_units` finds them.
+
+    Parameters
+    ----------
+    channel_help, csv_help, units_help, plot_help : str
+        The help texts of --channel, --csv, --units and --plot.
+
+    Returns
+    -------
+    callable
+        The decorator adding the options to a command.
     """
 
     def decorate(func: Any) -> Any:
@@ -151,7 +161,7 @@ def file_options(channel_help: str, csv_help: str, units_help: str, plot_help: s
             click.option("--distance-unit", type=LENGTH_UNIT, default=None,
                          help="Unit of the file's distances [default: as for elevations]."),
             click.option("--spacing", type=Quantity("length", limits=RANGES["spacing"]),
-                         default=None, callback=_positive,
+                         default=None, callback=_positive_callback,
                          help="CSV/text without distances: sample interval with unit, e.g. "
                          "25mm or 0.082ft."),
             click.option("--distance-column", default=None, metavar="NAME|INDEX",
@@ -167,7 +177,7 @@ def file_options(channel_help: str, csv_help: str, units_help: str, plot_help: s
                          "semicolon, pipe) [default: , ; or tab if the first row has one, else "
                          "whitespace]."),
             click.option("--resample", type=Quantity("length", limits=RANGES["spacing"]),
-                         default=None, callback=_positive,
+                         default=None, callback=_positive_callback,
                          help="CSV/text with irregularly spaced stations: resample them to this "
                          "interval by linear interpolation, e.g. 0.25m [default: refuse them]."),
             click.option("--json", "as_json", is_flag=True, help="Print the results as JSON."),
@@ -200,7 +210,18 @@ FAULTS_HELP = (
 
 
 def batch_options(func: Any) -> Any:
-    """The options of the many-file commands: --workers, --scheduler, --parquet, --resume, -q."""
+    """The options of the many-file commands: --workers, --scheduler, --parquet, --resume, -q.
+
+    Parameters
+    ----------
+    func : callable
+        The click command.
+
+    Returns
+    -------
+    callable
+        The command with the options added.
+    """
     opts = [
         click.option("--workers", type=click.IntRange(min=1), default=None, metavar="N",
                      help="Worker processes for the files [default: all cores, at most one "
@@ -492,7 +513,7 @@ def _run_job(
     "--segment-length",
     type=Quantity("length", limits=RANGES["segment_length"]),
     default=None,
-    callback=_positive,
+    callback=_positive_callback,
     help="Fixed-interval segment length with unit, e.g. 100m or 0.1mi "
     "[default: 100m, or 0.1mi with --units us].",
 )
@@ -502,14 +523,14 @@ def _run_job(
     type=Quantity("length", limits=RANGES["continuous_window"]),
     default="7.62m",
     show_default=True,
-    callback=_positive,
+    callback=_positive_callback,
     help="Continuous-IRI window (25 ft = 7.62 m, FHWA localized roughness).",
 )
 @click.option(
     "--threshold",
     type=Quantity("roughness", limits=RANGES["iri"]),
     default=None,
-    callback=_non_negative,
+    callback=_non_negative_callback,
     help="Localized-roughness threshold on the continuous IRI, e.g. 2.5m/km or 160in/mi.",
 )
 @click.option(
@@ -531,7 +552,7 @@ def _run_job(
     type=Quantity("speed", limits=RANGES["speed"]),
     default="80km/h",
     show_default=True,
-    callback=_positive,
+    callback=_positive_callback,
     help="Speed of the jerk simulation.",
 )
 @batch_options
@@ -593,7 +614,7 @@ def _dataset_csv(csv_out: str, dataset: str) -> str:
     "--slab-length",
     type=Quantity("length", limits=RANGES["slab_length"]),
     default=None,
-    callback=_positive,
+    callback=_positive_callback,
     help="Slab (joint spacing) length with unit, e.g. 4.5m or 15ft [default: estimated].",
 )
 @file_options(*FAULTS_HELP)
@@ -607,14 +628,14 @@ def _dataset_csv(csv_out: str, dataset: str) -> str:
     "--contact-length",
     type=Quantity("length", limits=RANGES["contact_length"]),
     default=None,
-    callback=_positive,
+    callback=_positive_callback,
     help="Tire contact length for the joint model and the jerk [default 114 mm].",
 )
 @click.option(
     "--section-length",
     type=Quantity("length", limits=RANGES["segment_length"]),
     default=None,
-    callback=_positive,
+    callback=_positive_callback,
     help="Also report faulting and IRI per section of this length, e.g. 0.1mi (the HPMS "
     "section), rated Good/Fair/Poor by 23 CFR 490.313; with --csv the sections go to "
     "CSV_sections.csv beside it.",

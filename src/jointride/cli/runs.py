@@ -29,8 +29,8 @@ from .analyses import ChannelJob
 from .options import Quantity
 from .profiles import (
     _file_units,
-    _non_negative,
-    _positive,
+    _non_negative_callback,
+    _positive_callback,
     _run_job,
     _unit_notes,
     batch_options,
@@ -75,10 +75,10 @@ def _save_png(fig: Any, out: Path, name: str) -> None:
 @click.option("--reference", type=click.Path(dir_okay=False), default=None,
               help="Reference run (e.g. a reference device) for the accuracy rating.")
 @click.option("--max-offset", type=Quantity("length"), default="5m", show_default=True,
-              callback=_non_negative,
+              callback=_non_negative_callback,
               help="Largest alignment lag searched each way, with unit.")
 @click.option("--common-spacing", type=Quantity("length", limits=RANGES["spacing"]),
-              default=None, callback=_positive,
+              default=None, callback=_positive_callback,
               help="Interval all runs are resampled to [default: the largest of the files'].")
 @click.option("--repeatability-threshold", type=float, default=None, callback=_rating,
               help="Pass threshold on the mean pair rating [default: none; see docs].")
@@ -315,26 +315,27 @@ def _grind_head(path: str, d: dict[str, Any], sfx: str, iu: str) -> str:
 @click.command("grind", epilog=EXIT_STATUS_HELP)
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--target", type=Quantity("roughness", limits=RANGES["iri"]), default=None,
-              callback=_positive,
+              callback=_positive_callback,
               help="Fixed-interval target: every segment's IRI at most this, e.g. 1.5m/km.")
 @click.option("--segment-length", type=Quantity("length", limits=RANGES["segment_length"]),
-              default="0.1mi", show_default=True, callback=_positive,
+              default="0.1mi", show_default=True, callback=_positive_callback,
               help="Segment length of --target.")
 @click.option("--threshold", type=Quantity("roughness", limits=RANGES["iri"]), default=None,
-              callback=_positive,
+              callback=_positive_callback,
               help="Localized-roughness target: continuous IRI at most this, e.g. 160in/mi.")
 @click.option("--continuous-window",
               type=Quantity("length", limits=RANGES["continuous_window"]), default="7.62m",
-              show_default=True, callback=_positive, help="Continuous-IRI window of --threshold.")
+              show_default=True, callback=_positive_callback,
+              help="Continuous-IRI window of --threshold.")
 @click.option("--faults", "faults_only", is_flag=True,
               help="Jointed pavement: grind the faulted joints only (no IRI target).")
-@click.option("--head-length", type=Quantity("length"), default=None, callback=_positive,
+@click.option("--head-length", type=Quantity("length"), default=None, callback=_positive_callback,
               help="Length the grinding head bridges (the taper length with --faults) "
               "[default: 3 m].")
 @click.option("--max-depth", type=Quantity("length"), default="6.35mm", show_default=True,
-              callback=_positive, help="Largest cut.")
+              callback=_positive_callback, help="Largest cut.")
 @click.option("--step", type=Quantity("length"), default="0.127mm", show_default=True,
-              callback=_positive, help="Depth increment of the greedy search.")
+              callback=_positive_callback, help="Depth increment of the greedy search.")
 @file_options(*GRIND_HELP)
 @batch_options
 def grind_command(
@@ -376,6 +377,12 @@ def _f(v: float | None) -> str:
 
 
 def register(group: click.Group) -> None:
-    """Add ``compare`` and ``grind`` to a click group (e.g. the ``jointride`` CLI)."""
+    """Add ``compare`` and ``grind`` to a click group (e.g. the ``jointride`` CLI).
+
+    Parameters
+    ----------
+    group : click.Group
+        The group.
+    """
     group.add_command(compare_command, "compare")
     group.add_command(grind_command, "grind")

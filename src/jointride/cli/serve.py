@@ -29,6 +29,22 @@ class ByteSize(click.ParamType):
     name = "size"
 
     def convert(self, value: Any, param: Any, ctx: Any) -> int:
+        """Convert a command-line value (click's ``ParamType.convert``).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+        param : click.Parameter or None
+            The option, for the message.
+        ctx : click.Context or None
+            The context, for the message.
+
+        Returns
+        -------
+        int
+            The size. [bytes]
+        """
         if isinstance(value, int) and not isinstance(value, bool):
             return value
         m = _SIZE.fullmatch(str(value))

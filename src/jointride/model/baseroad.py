@@ -298,6 +298,10 @@ def joints_on_base_road(
         Vehicle and speed [m/s] for jerk and PSI; IRI uses the Golden Car at 80 km/h.
     sigma_j0 : float, optional
         Eq. 10 threshold [m/s^3]. PSI reductions do not depend on it.
+    beta : float
+        Eq. 10 slope. [-]
+    time_domain : bool
+        Also the E1926 time-domain IRI of the joints alone.
 
     Returns
     -------

@@ -84,6 +84,12 @@ class CalibrationResult:
     table: pd.DataFrame
 
     def to_dict(self) -> dict[str, Any]:
+        """The record of ``jointride calibrate`` (keys ``<quantity>_<unit>``, SI).
+
+        Returns
+        -------
+        dict
+        """
         return {
             "sigma_j0_m_per_s3": self.sigma_j0,
             "psi_rms_residual": self.rms_residual,
@@ -117,6 +123,8 @@ def calibrate_sigma_j0(
         IRI grid points, equally spaced.
     beta : float
         Eq. 10 slope.
+    waviness : float
+        Exponent w of the random roads' ISO 8608 spectrum ``Gd(n0) (n/n0)^-w``. [-]
     contact_length : float
         Tire contact length through which the jerk sees the road. [m]
 

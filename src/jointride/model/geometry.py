@@ -97,6 +97,12 @@ class JointGeometry:
         return joint_profile(self)
 
     def to_dict(self) -> dict[str, float | str]:
+        """The fields by name (lengths in m, as the attributes).
+
+        Returns
+        -------
+        dict
+        """
         return asdict(self)
 
 
@@ -262,6 +268,8 @@ def fault_sequence_profile(
     slab_length, joint_width, contact_length : float
         As in :class:`JointGeometry`; the step is a ramp over the contact
         length (Eq. 14). [m]
+    pattern : {"staircase", "alternating"}
+        Fault pattern.
     positions : array_like, shape (M,), optional
         Joint positions (staircase only), e.g. from a fault survey; default
         every ``L + w0``.  Each ramp is centred on its joint. [m]

@@ -58,6 +58,12 @@ class RandomFaultResult:
         return self.sigma_j_rule / self.sigma_j_exact - 1.0
 
     def to_dict(self) -> dict[str, Any]:
+        """The record of ``jointride random-faults`` (keys ``<quantity>_<unit>``, SI).
+
+        Returns
+        -------
+        dict
+        """
         return {
             "n_joints": int(len(self.faults)),
             "fault_mean_mm": MM_PER_M * float(np.mean(self.faults)),

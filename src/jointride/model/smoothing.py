@@ -109,6 +109,10 @@ def smoothing(
         IRI measured with the joints, and of the joints alone. [m/km]
     sigma_j_m, sigma_j_o : float
         Jerk intensity measured with the joints, and of the joints alone. [m/s^3]
+    sigma_j0 : float, optional
+        Eq. 10 threshold (default :data:`jointride.model.indices.SIGMA_J0`). [m/s^3]
+    beta : float
+        Eq. 10 slope. [-]
 
     Returns
     -------

@@ -104,6 +104,8 @@ def sweep(
         For ``tire_pressure`` sweeps (contact length W / (p b)). [N], [m]
     time_domain : bool
         Also run the E1926 time-domain simulation for each row (slower).
+    sigma_j0 : float, optional
+        Eq. 10 threshold (default :data:`jointride.model.indices.SIGMA_J0`). [m/s^3]
 
     Returns
     -------
@@ -163,7 +165,7 @@ def max_fault(
         bound, ``psi_reduction`` an upper bound [-].
     limit : float
         The limit: an IRI 0-20 [m/km] or a PSI 0-5 [-].
-    geometry, base, vehicle, speed
+    geometry, base, vehicle, speed, sigma_j0
         As in :func:`sweep`; ``geometry.fault`` is ignored.
 
     Returns

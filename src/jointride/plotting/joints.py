@@ -82,6 +82,8 @@ def plot_sweep(
         Column whose values get one line each (default the fault pattern).
     title : str, optional
         Axes title.
+    **style
+        Line properties passed to matplotlib's ``plot``.
 
     Returns
     -------

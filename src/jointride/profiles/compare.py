@@ -54,10 +54,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation, real_number
+from ..checks import as_elevation, check_spacing, real_number
 from ..errors import InputError
 from ..standards import e1926
-from ..units import key_unit, to_us, us_key
+from ..units import finite_or_none, key_unit, to_us, units_map, us_key
 from .dropouts import fill_dropouts
 
 #: Default maximum offset searched when aligning two runs (project choice: several
@@ -68,16 +68,10 @@ DEFAULT_SCALE_WINDOW = 50.0
 #: Filters offered by :func:`filtered`.
 FILTERS = ("iri",)
 
-UNITS = {
-    "lag_m": "m",
-    "correlation": "-",
-    "iri_m_per_km": "m/km",
-    "spacing_m": "m",
-    "length_m": "m",
-    "max_offset_m": "m",
-    "distance_scale": "-",
-    "scale_error_percent": "%",
-}
+UNITS = {**units_map(dict.fromkeys((
+    "lag_m", "correlation", "iri_m_per_km", "spacing_m", "length_m", "max_offset_m",
+    "distance_scale", "scale_error_percent",
+), 0.0)), "correlation": "-"}
 
 
 # --------------------------------------------------------------------------- filtering
@@ -179,8 +173,8 @@ def resample(elevation: ArrayLike, spacing: float, new_spacing: float) -> NDArra
     [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
     """
     y = as_elevation(elevation)
-    dx = e1926.check_spacing(spacing)
-    h = e1926.check_spacing(new_spacing, "new_spacing")
+    dx = check_spacing(spacing)
+    h = check_spacing(new_spacing, "new_spacing")
     if h == dx:
         return y.copy()
     length = (len(y) - 1) * dx
@@ -289,7 +283,7 @@ def align(p: ArrayLike, q: ArrayLike, spacing: float,
 
     a = np.asarray(p, dtype=float)
     b = np.asarray(q, dtype=float)
-    dx = e1926.check_spacing(spacing)
+    dx = check_spacing(spacing)
     off = _check_offset(max_offset)
     if a.ndim != 1 or b.ndim != 1 or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
         raise InputError("p, q: expected 1-D finite signals")
@@ -385,7 +379,7 @@ def distance_scale(p: ArrayLike, q: ArrayLike, spacing: float, *,
     """
     a = np.asarray(p, dtype=float)
     b = np.asarray(q, dtype=float)
-    dx = e1926.check_spacing(spacing)
+    dx = check_spacing(spacing)
     w = real_number(window, "window", "m")
     off = _check_offset(max_offset)
     if w <= 0:
@@ -547,40 +541,37 @@ class CompareResult:
             JSON-ready dictionary; every number's unit is in its key.
         """
 
-        def num(v: float) -> float | None:
-            return float(v) if v is not None and math.isfinite(v) else None
-
         def pair(p: PairScore) -> dict[str, Any]:
             return {
                 "run_1": self.reference_name if p.first < 0 else self.names[p.first],
                 "run_2": self.names[p.second],
-                "lag_m": num(p.lag),
-                "correlation": num(p.correlation),
+                "lag_m": finite_or_none(p.lag),
+                "correlation": finite_or_none(p.correlation),
             }
 
         scales: list[DistanceScale | None] = list(self.scales) or [None] * len(self.names)
         out: dict[str, Any] = {
             "channel": self.channel,
             "runs": [
-                {"name": n, "iri_m_per_km": num(v),
-                 "distance_scale": num(s.scale) if s is not None else None,
-                 "scale_error_percent": num(s.error_percent) if s is not None else None}
+                {"name": n, "iri_m_per_km": finite_or_none(v),
+                 "distance_scale": finite_or_none(s.scale) if s is not None else None,
+                 "scale_error_percent": finite_or_none(s.error_percent) if s is not None else None}
                 for n, v, s in zip(self.names, self.iri, scales, strict=True)
             ],
             "reference": self.reference_name or None,
-            "iri_reference_m_per_km": num(self.iri_reference),
+            "iri_reference_m_per_km": finite_or_none(self.iri_reference),
             "spacing_m": self.spacing,
             "max_offset_m": self.max_offset,
             "filter": "iri",
             "pairs": [pair(p) for p in self.pairs],
             "against_reference": [pair(p) for p in self.against_reference],
-            "repeatability_correlation": num(self.repeatability),
-            "accuracy_correlation": num(self.accuracy),
+            "repeatability_correlation": finite_or_none(self.repeatability),
+            "accuracy_correlation": finite_or_none(self.accuracy),
             "repeatability_threshold": self.repeatability_threshold,
             "accuracy_threshold": self.accuracy_threshold,
             "repeatability_pass": self.repeatability_pass,
             "accuracy_pass": self.accuracy_pass,
-            "iri_agreement": {k: num(v) for k, v in self.iri_stats.items()},
+            "iri_agreement": {k: finite_or_none(v) for k, v in self.iri_stats.items()},
             "units": dict(UNITS),
         }
         if units != "us":
@@ -674,19 +665,19 @@ def compare_runs(
     if len(ys) < 1 or (len(ys) < 2 and reference is None):
         raise InputError(f"runs: {len(ys)} run(s); expected two or more, or one and a reference")
     if isinstance(spacing, (int, float)) and not isinstance(spacing, bool):
-        dxs = [e1926.check_spacing(spacing)] * len(ys)
+        dxs = [check_spacing(spacing)] * len(ys)
     else:
         sp = list(spacing)  # type: ignore[arg-type]
         if len(sp) != len(ys):
             raise InputError(f"spacing: {len(sp)} values for {len(ys)} runs; expected one each")
-        dxs = [e1926.check_spacing(s, f"spacing[{i}]") for i, s in enumerate(sp)]
+        dxs = [check_spacing(s, f"spacing[{i}]") for i, s in enumerate(sp)]
     run_names = [f"run {i + 1}" for i in range(len(ys))] if names is None else list(names)
     if len(run_names) != len(ys):
         raise InputError(f"names: {len(run_names)} names for {len(ys)} runs")
-    ref_dx = dxs[0] if reference_spacing is None else e1926.check_spacing(
+    ref_dx = dxs[0] if reference_spacing is None else check_spacing(
         reference_spacing, "reference_spacing")
     h = max(dxs + ([ref_dx] if reference is not None else [])) if common_spacing is None \
-        else e1926.check_spacing(common_spacing, "common_spacing")
+        else check_spacing(common_spacing, "common_spacing")
     off = _check_offset(max_offset)
     for name, t in (("repeatability_threshold", repeatability_threshold),
                     ("accuracy_threshold", accuracy_threshold)):

@@ -77,10 +77,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation, real_number
+from ..checks import as_elevation, check_positive, check_spacing
 from ..errors import InputError
 from ..standards import e1926
-from ..units import MI, to_us
+from ..units import MI, finite_or_none, to_us, units_map
 from .segments import (
     CONTINUOUS_WINDOW,
     continuous_iri,
@@ -95,12 +95,10 @@ DEFAULT_MAX_DEPTH = 0.00635
 #: Default depth increment of the greedy search, 0.005 in (the default limit is 50 steps). [m]
 DEFAULT_STEP = 0.000127
 
-UNITS = {
-    "start_m": "m", "end_m": "m", "length_m": "m", "depth_mm": "mm",
-    "max_depth_mm": "mm", "mean_depth_mm": "mm", "area_m2": "m^2",
-    "area_m2_per_km": "m^2/km", "iri_m_per_km": "m/km",
-    "head_length_m": "m", "target_iri_m_per_km": "m/km", "fault_mm": "mm",
-}
+UNITS = {**units_map(dict.fromkeys((
+    "start_m", "end_m", "length_m", "depth_mm", "max_depth_mm", "mean_depth_mm", "area_m2",
+    "area_m2_per_km", "iri_m_per_km", "head_length_m", "target_iri_m_per_km", "fault_mm",
+), 0.0))}
 
 
 def _us(doc: dict[str, Any]) -> dict[str, Any]:
@@ -111,13 +109,6 @@ def _us(doc: dict[str, Any]) -> dict[str, Any]:
     out["units"] = {nk: key_unit(nk, "us") or v
                     for k, v in doc["units"].items() for nk in [us_key(k)[0]]}
     return out
-
-
-def _positive(value: Any, field_name: str, unit: str = "m") -> float:
-    v = real_number(value, field_name, unit)
-    if v <= 0:
-        raise InputError(f"{field_name}={value!r}: expected a value > 0 {unit}")
-    return v
 
 
 def head_surface(elevation: ArrayLike, spacing: float, head_length: float) -> NDArray:
@@ -146,8 +137,8 @@ def head_surface(elevation: ArrayLike, spacing: float, head_length: float) -> ND
     [0.0, 0.0005, 0.0, 0.0005, 0.0]
     """
     y = as_elevation(elevation)
-    dx = e1926.check_spacing(spacing)
-    L = _positive(head_length, "head_length")
+    dx = check_spacing(spacing)
+    L = check_positive(head_length, "head_length")
     h = max(1, int(round(L / (2 * dx))))
     n = len(y)
     i = np.arange(n)
@@ -335,9 +326,6 @@ class GrindResult:
         """
         km = self.length / 1000.0
 
-        def num(v: float) -> float | None:
-            return float(v) if math.isfinite(v) else None
-
         out: dict[str, Any] = {
             "channel": self.channel,
             "mode": self.mode,
@@ -349,8 +337,8 @@ class GrindResult:
             "step_mm": 1000.0 * self.step,
             "met": self.met,
             "n_iterations": self.iterations,
-            "iri_before_m_per_km": num(self.iri_before),
-            "iri_after_m_per_km": num(self.iri_after),
+            "iri_before_m_per_km": finite_or_none(self.iri_before),
+            "iri_after_m_per_km": finite_or_none(self.iri_after),
             "length_m": self.length,
             "ground_length_m": self.ground_length,
             "removed_area_m2": self.removed_area,
@@ -361,8 +349,8 @@ class GrindResult:
         }
         if self.mode == "segment":
             out["segments"] = [
-                {"start_m": float(x), "iri_before_m_per_km": num(b),
-                 "iri_after_m_per_km": num(a)}
+                {"start_m": float(x), "iri_before_m_per_km": finite_or_none(b),
+                 "iri_after_m_per_km": finite_or_none(a)}
                 for x, b, a in zip(self.index_distance, self.index_before, self.index_after,
                                    strict=True)
             ]
@@ -668,13 +656,13 @@ def grind(
         raise InputError("target_iri, threshold: give exactly one (a segment IRI target or a "
                          "continuous-IRI threshold) [m/km]")
     mode = "segment" if target_iri is not None else "continuous"
-    target = _positive(target_iri if target_iri is not None else threshold,
+    target = check_positive(target_iri if target_iri is not None else threshold,
                        "target_iri" if mode == "segment" else "threshold", "m/km")
-    base = _positive(segment_length if mode == "segment" else window,
+    base = check_positive(segment_length if mode == "segment" else window,
                      "segment_length" if mode == "segment" else "window")
-    L = _positive(head_length, "head_length")
-    dmax = _positive(max_depth, "max_depth")
-    dstep = _positive(step, "step")
+    L = check_positive(head_length, "head_length")
+    dmax = check_positive(max_depth, "max_depth")
+    dstep = check_positive(step, "step")
     if max_iterations is not None and (not isinstance(max_iterations, (int, np.integer))
                                        or max_iterations < 0):
         raise InputError(f"max_iterations={max_iterations!r}: expected None or an integer >= 0")
@@ -842,9 +830,6 @@ class FaultGrindResult:
             JSON-ready dictionary; every number's unit is in its key.
         """
 
-        def num(v: float) -> float | None:
-            return float(v) if math.isfinite(v) else None
-
         length = (len(self.elevation) - 1) * self.spacing
         ground = self.depths > 0
         out: dict[str, Any] = {
@@ -857,18 +842,18 @@ class FaultGrindResult:
             "ground_length_m": float(ground.sum() * self.head_length),
             "removed_area_m2": self.removed_area,
             "area_m2_per_km": self.removed_area / (length / 1000.0) if length > 0 else None,
-            "iri_before_m_per_km": num(self.iri_before),
-            "iri_after_m_per_km": num(self.iri_after),
-            "iri_eq17_m_per_km": num(self.iri_eq17),
-            "iri_direct_m_per_km": num(self.iri_direct),
-            "psi_before": num(self.psi_before),
-            "psi_after": num(self.psi_after),
-            "psi_eq18": num(self.psi_eq18),
-            "psi_direct": num(self.psi_direct),
+            "iri_before_m_per_km": finite_or_none(self.iri_before),
+            "iri_after_m_per_km": finite_or_none(self.iri_after),
+            "iri_eq17_m_per_km": finite_or_none(self.iri_eq17),
+            "iri_direct_m_per_km": finite_or_none(self.iri_direct),
+            "psi_before": finite_or_none(self.psi_before),
+            "psi_after": finite_or_none(self.psi_after),
+            "psi_eq18": finite_or_none(self.psi_eq18),
+            "psi_direct": finite_or_none(self.psi_direct),
             "note": self.note,
             "joints": [
-                {"position_m": float(x), "fault_mm": num(1000.0 * f),
-                 "depth_mm": float(1000.0 * d), "residual_fault_mm": num(1000.0 * r),
+                {"position_m": float(x), "fault_mm": finite_or_none(1000.0 * f),
+                 "depth_mm": float(1000.0 * d), "residual_fault_mm": finite_or_none(1000.0 * r),
                  "side": "approach" if f > 0 else ("leave" if f < 0 else "none")}
                 for x, f, d, r in zip(self.joints, self.faults, self.depths, self.residual,
                                       strict=True)
@@ -920,9 +905,9 @@ def fault_removal(n: int, spacing: float, joints: ArrayLike, faults: ArrayLike,
         the higher side (before it if ``f > 0``, after it if ``f < 0``); where tapers
         of neighbouring joints overlap the deeper cut is kept (one surface). [m]
     """
-    dx = e1926.check_spacing(spacing)
-    L = _positive(head_length, "head_length")
-    dmax = _positive(max_depth, "max_depth")
+    dx = check_spacing(spacing)
+    L = check_positive(head_length, "head_length")
+    dmax = check_positive(max_depth, "max_depth")
     xj = np.asarray(joints, dtype=float)
     f = np.asarray(faults, dtype=float)
     if xj.shape != f.shape:
@@ -994,11 +979,11 @@ def grind_faults(
     if y.ndim != 1:
         raise InputError(f"elevation: expected a 1-D profile, got shape {y.shape}")
     y, dx = e1926.check_profile(y, spacing)
-    cl = DEFAULT_CONTACT_LENGTH if contact_length is None else _positive(
+    cl = DEFAULT_CONTACT_LENGTH if contact_length is None else check_positive(
         contact_length, "contact_length")
     sv = fault_survey(y, dx, **survey_options) if survey is None else survey
-    L = _positive(head_length, "head_length")
-    dmax = _positive(max_depth, "max_depth")
+    L = check_positive(head_length, "head_length")
+    dmax = check_positive(max_depth, "max_depth")
     removal = fault_removal(len(y), dx, sv.joints, sv.faults, L, dmax)
     g = y - removal
     f = np.asarray(sv.faults, dtype=float)

@@ -17,15 +17,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation, check_positive
+from ..checks import as_elevation, check_positive, check_spacing
 from ..errors import InputError
 from ..model.tire import DEFAULT_CONTACT_LENGTH, DEFAULT_TIRE_RADIUS, tire_envelope
 from ..model.vehicle import QuarterCar, get_vehicle, state_space
 from ..standards import e1926
-from ..standards.e1926 import (
-    check_spacing,
-    initial_state,
-)
+from ..standards.e1926 import initial_state
 from ..units import finite_or_none as _num
 from .dropouts import fill_dropouts
 

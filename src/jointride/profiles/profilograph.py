@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
-from ..units import FT, UNITS
+from ..units import FT, UNITS, units_map
 
 IN = UNITS["length"]["in"]  # [m]
 
@@ -153,9 +153,10 @@ class ProfilographResult:
 
 
 #: Units of the keys of :meth:`ProfilographResult.to_dict`.
-PROFILOGRAPH_UNITS = {"position_m": "m", "trace_mm": "mm", "profile_index_mm_per_km": "mm/km",
-                      "blanking_band_mm": "mm",
-                      "bump_mm": "mm", "support_offsets_m": "m"}
+PROFILOGRAPH_UNITS = {**units_map(dict.fromkeys((
+    "position_m", "trace_mm", "profile_index_mm_per_km", "blanking_band_mm", "bump_mm",
+    "support_offsets_m",
+), 0.0))}
 
 
 def profilograph_trace(

@@ -65,6 +65,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
 from ..model.roughness import ISO_CLASSES, N0
+from ..units import units_map
 
 #: Default ISO 8608 fit band. [cycles/m]
 FIT_BAND = (0.011, 2.83)
@@ -226,19 +227,12 @@ class SpectrumResult:
 
 
 #: Units of the keys of :meth:`SpectrumResult.to_dict`.
-SPECTRUM_UNITS = {
-    "wavenumber_cycles_per_m": "cycles/m",
-    "psd_elevation_m3": "m^3 (m^2 per cycle/m)",
-    "psd_slope_m": "m (1 per cycle/m)",
-    "gd0_m3": "m^3",
-    "waviness": "-",
-    "rms_elevation_iri_band_mm": "mm",
-    "rms_slope_iri_band_m_per_km": "m/km",
-    "iri_weighted_slope_rms_m_per_km": "m/km",
-    "iri_spectral_m_per_km": "m/km",
-    "segment_length_m": "m",
-    "spacing_m": "m",
-}
+SPECTRUM_UNITS = {**units_map(dict.fromkeys((
+    "wavenumber_cycles_per_m", "psd_elevation_m3", "psd_slope_m", "gd0_m3", "waviness",
+    "rms_elevation_iri_band_mm", "rms_slope_iri_band_m_per_km",
+    "iri_weighted_slope_rms_m_per_km", "iri_spectral_m_per_km", "segment_length_m",
+    "spacing_m",
+), 0.0)), "psd_elevation_m3": "m^3 (m^2 per cycle/m)", "psd_slope_m": "m (1 per cycle/m)"}
 
 
 def iso_class_of(gd0: float) -> str:

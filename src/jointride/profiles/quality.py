@@ -300,7 +300,7 @@ _DISTANCE_CANDIDATES = ("m", "cm", "mm", "in", "ft")
 # --------------------------------------------------------------------------- single checks
 
 
-def check_spacing(spacing: float, distance_unit: str = "m") -> list[QualityWarning]:
+def spacing_warnings(spacing: float, distance_unit: str = "m") -> list[QualityWarning]:
     """Warn when the sample interval is outside what road profilers use.
 
     Parameters
@@ -888,7 +888,7 @@ def quality_report(
     dx = float(profile.spacing)
     start = float(getattr(profile, "start", 0.0))
     rep = QualityReport()
-    rep.warnings.extend(check_spacing(dx, _unit_of(profile, "", "distance")))
+    rep.warnings.extend(spacing_warnings(dx, _unit_of(profile, "", "distance")))
     computed: dict[str, float] = {}
     for name in names:
         y = np.asarray(profile.channel(name), dtype=float)
@@ -931,7 +931,7 @@ __all__ = [
     "check_coverage",
     "check_elevations",
     "check_iri",
-    "check_spacing",
+    "spacing_warnings",
     "compare_header_iri",
     "find_spikes",
     "quality_report",

@@ -28,8 +28,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import check_spacing
 from ..errors import InputError
-from ..standards.e1926 import base_samples, check_spacing
+from ..standards.e1926 import base_samples
 from ..units import IN_PER_MI_PER_M_PER_KM, UNITS, finite_or_none
 from .faults import FaultSurvey
 

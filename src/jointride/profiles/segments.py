@@ -49,14 +49,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation, real_number
+from ..checks import as_elevation, check_spacing, real_number
 from ..errors import InputError
 from ..model.vehicle import QuarterCar
 from ..standards import e1926
 from ..standards.e1926 import (
     IRI_SPEED,
     base_samples,
-    check_spacing,
     transition_matrices,
 )
 from ..units import (

@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
+from ..units import units_map
 
 #: Slopes closer than this are ties (rounding on a flat stretch). [m per sample]
 _TIE = 1e-13
@@ -151,8 +152,9 @@ class StraightedgeResult:
 
 
 #: Units of the keys of :meth:`StraightedgeResult.to_dict`.
-STRAIGHTEDGE_UNITS = {"position_m": "m", "deviation_mm": "mm", "straightedge_length_m": "m",
-                      "threshold_mm": "mm", "max_deviation_mm": "mm"}
+STRAIGHTEDGE_UNITS = {**units_map(dict.fromkeys((
+    "position_m", "deviation_mm", "straightedge_length_m", "threshold_mm", "max_deviation_mm",
+), 0.0))}
 
 
 def _supports(win: NDArray, c: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..checks import as_elevation
+from ..checks import as_elevation, check_spacing
 from ..errors import InputError
 from ..model import indices
 from ..model.geometry import MAX_FAULT, fault_sequence_profile
@@ -270,7 +270,7 @@ def explain_faults(
     y = as_elevation(elevation)  # 1-D real; a mask's samples become NaN and are refused here
     if not np.all(np.isfinite(y)):
         raise InputError("elevation: has dropouts (NaN); fill them before explaining faults")
-    dx = e1926.check_spacing(spacing)
+    dx = check_spacing(spacing)
     s0 = indices.SIGMA_J0 if sigma_j0 is None else float(sigma_j0)
     iri_m = e1926.iri(y, dx) if iri_measured is None else float(iri_measured)
     jm = jerk_psi(y, dx, speed=speed, vehicle=vehicle, sigma_j0=s0,

@@ -153,6 +153,15 @@ def has_compiled_code(disp: Any) -> bool:
 
     Any signature for this machine counts (for kernels always called with the same
     types, such as the file parser).  Internal numba API: a failure counts as "no".
+
+    Parameters
+    ----------
+    disp : numba dispatcher
+        The compiled kernel.
+
+    Returns
+    -------
+    bool
     """
     try:
         if disp.overloads:
@@ -191,7 +200,12 @@ class compiled_engine:  # noqa: N801 - used as a context manager, like a functio
 
 def jit_forced() -> bool | None:
     """``True``/``False`` when compiled kernels are forced on/off (:func:`compile_kernels`,
-    ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice)."""
+    ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice).
+
+    Returns
+    -------
+    bool or None
+    """
     if _FORCE is not None:
         return _FORCE
     env = os.environ.get("JOINTRIDE_JIT", "")
@@ -207,6 +221,15 @@ def use_compiled_parser(size: int) -> bool:
     directly),
     or for blocks of :data:`PARSE_CACHED_MIN_BYTES` or more when it is in the disk
     cache; otherwise the reference (pandas) parser reads the block, with the same values.
+
+    Parameters
+    ----------
+    size : int
+        Length of the numeric block. [bytes]
+
+    Returns
+    -------
+    bool
     """
     forced = jit_forced()
     if forced is not None:
@@ -221,7 +244,17 @@ def use_compiled_parser(size: int) -> bool:
 
 
 def announce_compile(disp: Any, what: str, args: tuple | None = None) -> None:
-    """One line on stderr before a one-time compilation of ``disp`` (for ``args``)."""
+    """One line on stderr before a one-time compilation of ``disp`` (for ``args``).
+
+    Parameters
+    ----------
+    disp : numba dispatcher
+        The kernel about to be compiled.
+    what : str
+        What it is, for the message (``"E1926 kernel"``, ``"profile parser"``).
+    args : tuple, optional
+        The call's arguments (their types select the signature); default any signature.
+    """
     if what in _ANNOUNCED:
         return
     key = (what, None if args is None else _args_key(args))
@@ -452,6 +485,19 @@ def warmup_samples(st, tol: float = WARMUP_TOL) -> int:
     most ``||ST^W||_2`` times that state error at the chunk start (the free response
     of the Golden Car dies out, Sayers 1995).  Returns -1 if the model does not decay
     within :data:`MAX_WARMUP` intervals (e.g. an undamped custom vehicle).
+
+    Parameters
+    ----------
+    st : ndarray (4, 4)
+        State transition matrix of one interval
+        (:func:`jointride.standards.e1926.transition_matrices`).
+    tol : float
+        Largest norm of ``ST^W`` accepted. [-]
+
+    Returns
+    -------
+    int
+        W [intervals], or -1.
     """
     st = np.ascontiguousarray(st, dtype=np.float64)
     return _warmup_cached(st.tobytes(), float(tol))
@@ -462,6 +508,20 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, i
 
     The fast path needs every one of the ``ntask * LANES`` chunks to be at least
     :data:`MIN_CHUNK_WARMUPS` warm-up lengths long.
+
+    Parameters
+    ----------
+    n_intervals : int
+        Intervals of the profile.
+    st : ndarray (4, 4)
+        State transition matrix of one interval.
+    threads : int, optional
+        Lane groups wanted; default ``numba.get_num_threads()``.
+
+    Returns
+    -------
+    (int, int)
+        Lane groups (0: sequential) and the warm-up length W. [intervals]
     """
     w = warmup_samples(st)
     if w < 0:
@@ -550,7 +610,21 @@ def abs_rate_block_sums(
     one whose slope is ``(y[i+k] - y[i]) / (k dx)``); the last block may be partial;
     ``len = ceil((N - k) / block)``.  The mean IRI of block ``b`` is
     ``1000 * sums[b] / (intervals in b)`` [m/km]; ``block=1`` gives ``|z1 - z3|`` itself.
-    Arguments as :func:`abs_rate_sum`.
+
+    Parameters
+    ----------
+    y, dx, st, pr, z0
+        As in :func:`abs_rate_sum`: profile [m], sample interval [m], transition
+        matrices, initial state.
+    block : int
+        Intervals per block.
+    threads, fast, engine
+        As in :func:`abs_rate_sum`.
+
+    Returns
+    -------
+    ndarray
+        The sums per block. [m/m]
     """
     y, k, dx, st, pr, z0 = _prepare(y, dx, st, pr, z0)
     block = int(block)
@@ -685,13 +759,6 @@ def jerk_square_sum(
         ``g > 0``. [1/s]
     start : int
         First counted interval (negative values count as 0).
-
-    Returns
-    -------
-    total : float
-        ``sum (jp^2 + jm^2) / 2`` over the counted intervals. [m^2/s^6]
-    count : int
-        ``max(N - 1 - start, 0)`` intervals; the mean square is ``total / count``.
     threads : int, optional
         Lane groups for the fast path; default ``numba.get_num_threads()``.
     fast : bool
@@ -699,6 +766,13 @@ def jerk_square_sum(
         ``threads x LANES`` chunks covers ``MIN_CHUNK_WARMUPS`` warm-ups of ``PHI``.
     engine : {"auto", "jit", "numpy"}
         As :func:`abs_rate_sum`.
+
+    Returns
+    -------
+    total : float
+        ``sum (jp^2 + jm^2) / 2`` over the counted intervals. [m^2/s^6]
+    count : int
+        ``max(N - 1 - start, 0)`` intervals; the mean square is ``total / count``.
     """
     z = np.asarray(z, dtype=np.float64)
     if z.ndim != 1:

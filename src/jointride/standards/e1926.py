@@ -32,8 +32,10 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation
-from ..checks import check_spacing as _check_spacing
+from ..checks import (
+    as_elevation,
+    check_spacing,  # noqa: F401  (re-exported for the profile modules)
+)
 from ..errors import InputError
 from ._kernel import _linear_states as linear_states  # noqa: F401  (exact blocked states)
 from ._kernel import (  # noqa: F401  (the public door to the kernels, module notes)
@@ -53,36 +55,6 @@ IRI_SPEED = 80.0 / 3.6
 BASE_LENGTH = 0.25
 #: Length over which the initial slope is taken, ASTM E1926 clause 8.4. [m]
 INIT_LENGTH = 11.0
-
-
-def check_spacing(spacing: float, field: str = "spacing") -> float:
-    """Validate a sample interval [m]; return it as float (:func:`jointride.checks.check_spacing`).
-
-    A finite real number > 0; booleans, text and arrays are refused.
-
-    Parameters
-    ----------
-    spacing : float
-        Sample interval. [m]
-    field : str
-        Name used in error messages.
-
-    Returns
-    -------
-    float
-        The sample interval. [m]
-
-    Raises
-    ------
-    InputError
-        For booleans, text, arrays, NaN, infinity and values <= 0.
-
-    Examples
-    --------
-    >>> check_spacing(0.25)
-    0.25
-    """
-    return _check_spacing(spacing, field)
 
 
 def base_samples(spacing: float) -> int:

@@ -56,10 +56,26 @@ class QuarterCar:
                 raise InputError(f"vehicle {field}={value!r}: expected a finite value >= 0")
 
     def replace(self, **changes: float | str) -> QuarterCar:
-        """Return a copy with some parameters changed."""
+        """Return a copy with some parameters changed.
+
+        Parameters
+        ----------
+        **changes
+            New values by parameter name (``k1=700.0``).
+
+        Returns
+        -------
+        QuarterCar
+        """
         return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
 
     def to_dict(self) -> dict[str, float | str]:
+        """The parameters by name (per unit sprung mass, as the attributes).
+
+        Returns
+        -------
+        dict
+        """
         return dataclasses.asdict(self)
 
 
