@@ -42,7 +42,52 @@ _DIGITS = re.compile(r"[0-9]+", re.ASCII)
 # option types (click); the parsing itself is jointride.units
 # ---------------------------------------------------------------------------
 
-class Quantity(click.ParamType):
+class _Checked(click.ParamType):
+    """A click parameter type read by :meth:`parse` and checked against ``limits``."""
+
+    limits: Any = None
+
+    def parse(self, value: Any) -> Any:
+        """The value as typed, read (raises InputError with the message).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+
+        Returns
+        -------
+        float or int
+        """
+        raise NotImplementedError
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        """Convert a command-line value (click's ``ParamType.convert``).
+
+        Parameters
+        ----------
+        value : str or number
+            The value as typed (or already converted).
+        param : click.Parameter or None
+            The option, for the message.
+        ctx : click.Context or None
+            The context, for the message.
+
+        Returns
+        -------
+        float or int
+            The value (SI for a quantity), within ``limits``.
+        """
+        try:
+            number = self.parse(value)
+            if self.limits is not None:
+                self.limits.check(float(number), "", value)
+        except InputError as exc:
+            self.fail(str(exc), param, ctx)
+        return number
+
+
+class Quantity(_Checked):
     """click parameter type for a value with units, converted to SI.
 
     ``limits`` (a :class:`jointride.checks.Range`) refuses values outside the
@@ -61,44 +106,29 @@ class Quantity(click.ParamType):
         self.strict = strict
         self.limits = limits
 
-    def convert(self, value: Any, param: Any, ctx: Any) -> float:
-        """Convert a command-line value (click's ``ParamType.convert``).
+    def parse(self, value: Any) -> float:
+        """A value with units in SI (:func:`jointride.units.parse_quantity`), above ``minimum``.
 
         Parameters
         ----------
-        value : str or number
-            The value as typed (or already converted).
-        param : click.Parameter or None
-            The option, for the message.
-        ctx : click.Context or None
-            The context, for the message.
+        value : str or float
+            The value as typed (a float is already SI).
 
         Returns
         -------
         float
-            The value (SI for a quantity).
         """
-        if isinstance(value, float):
-            si = value
-        else:
-            try:
-                si = parse_quantity(value, self.kind, "")
-            except InputError as exc:
-                self.fail(str(exc), param, ctx)
+        si = value if isinstance(value, float) else parse_quantity(value, self.kind, "")
         if self.minimum is not None and (
             si < self.minimum or (self.strict and si == self.minimum)
         ):
             bound = ">" if self.strict else ">="
-            self.fail(f"{value!r}: expected a {self.kind} {bound} {self.minimum:g} "
-                      f"{SI_UNITS[self.kind]}", param, ctx)
-        if self.limits is not None:
-            try:
-                self.limits.check(si, "", value)
-            except InputError as exc:
-                self.fail(str(exc), param, ctx)
+            raise InputError(f"{value!r}: expected a {self.kind} {bound} {self.minimum:g} "
+                             f"{SI_UNITS[self.kind]}")
         return float(si)
 
-class Number(click.ParamType):
+
+class Number(_Checked):
     """click parameter type for a plain number (PSI, Eq. 10's slope, a jerk in m/s^3).
 
     Read by :func:`parse_number` (no expressions, no ``nan``/``inf``) and checked
@@ -110,38 +140,22 @@ class Number(click.ParamType):
     def __init__(self, limits: Any = None) -> None:
         self.limits = limits
 
-    def convert(self, value: Any, param: Any, ctx: Any) -> float:
-        """Convert a command-line value (click's ``ParamType.convert``).
+    def parse(self, value: Any) -> float:
+        """A plain number (:func:`jointride.units.parse_number`).
 
         Parameters
         ----------
-        value : str or number
-            The value as typed (or already converted).
-        param : click.Parameter or None
-            The option, for the message.
-        ctx : click.Context or None
-            The context, for the message.
+        value : str or float
+            The value as typed.
 
         Returns
         -------
         float
-            The value (SI for a quantity).
         """
-        if isinstance(value, float):
-            number = value
-        else:
-            try:
-                number = parse_number(str(value), "")
-            except InputError as exc:
-                self.fail(str(exc), param, ctx)
-        if self.limits is not None:
-            try:
-                self.limits.check(number, "", value)
-            except InputError as exc:
-                self.fail(str(exc), param, ctx)
-        return float(number)
+        return float(value if isinstance(value, float) else parse_number(str(value), ""))
 
-class Count(click.ParamType):
+
+class Count(_Checked):
     """click parameter type for a whole number (a count, a seed): ASCII digits only.
 
     ``1e9``, ``1_000``, ``-1`` and ``+3`` are refused by the grammar; the value is
@@ -153,38 +167,27 @@ class Count(click.ParamType):
     def __init__(self, limits: Any = None) -> None:
         self.limits = limits
 
-    def convert(self, value: Any, param: Any, ctx: Any) -> int:
-        """Convert a command-line value (click's ``ParamType.convert``).
+    def parse(self, value: Any) -> int:
+        """A whole number of ASCII digits.
 
         Parameters
         ----------
-        value : str or number
-            The value as typed (or already converted).
-        param : click.Parameter or None
-            The option, for the message.
-        ctx : click.Context or None
-            The context, for the message.
+        value : str or int
+            The value as typed.
 
         Returns
         -------
         int
         """
         if isinstance(value, int) and not isinstance(value, bool):
-            number = value
-        else:
-            text = str(value).strip(" \t")
-            if not (0 < len(text) <= 20 and _DIGITS.fullmatch(text)):
-                what = f"{self.limits.what} as " if self.limits is not None else ""
-                rng = f", {self.limits.text()}" if self.limits is not None else ""
-                self.fail(f"{_shown(value)}: expected {what}a whole number{rng} "
-                          "(digits only)", param, ctx)
-            number = int(text)
-        if self.limits is not None:
-            try:
-                self.limits.check(float(number), "", value)
-            except InputError as exc:
-                self.fail(str(exc), param, ctx)
-        return number
+            return value
+        text = str(value).strip(" \t")
+        if not (0 < len(text) <= 20 and _DIGITS.fullmatch(text)):
+            what = f"{self.limits.what} as " if self.limits is not None else ""
+            rng = f", {self.limits.text()}" if self.limits is not None else ""
+            raise InputError(f"{_shown(value)}: expected {what}a whole number{rng} "
+                             "(digits only)")
+        return int(text)
 
 
 VEHICLES = click.Choice(sorted(PRESETS))
