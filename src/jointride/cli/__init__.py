@@ -10,14 +10,10 @@ command line or option value; 3 an output could not be written; 130 interrupted.
 
 from __future__ import annotations
 
-import warnings
-from typing import Any
-
 import click
 
 from ..batch import EXIT_INTERRUPTED, EXIT_OUTPUT, EXIT_STATUS_HELP
-from ..errors import InputError
-from .options import as_option
+from ..errors import FormatError, InputError, as_option
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]},
@@ -46,7 +42,18 @@ _register()
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the CLI; one line on stderr and exit 2 for bad input."""
+    """Entry point: run the CLI; one line on stderr and exit 2 for bad input.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`jointride.batch.EXIT_STATUS_HELP`).
+    """
     try:
         cli.main(args=argv, prog_name="jointride", standalone_mode=False)
     except click.exceptions.Exit as exc:
@@ -58,41 +65,14 @@ def main(argv: list[str] | None = None) -> int:
         click.echo(f"jointride: error: {exc.format_message()}", err=True)
         return 2
     except InputError as exc:
-        click.echo(f"jointride: error: {as_option(str(exc))}", err=True)
+        # the library names its parameters (fault=...); a file's error names the file
+        message = str(exc) if isinstance(exc, FormatError) else as_option(str(exc))
+        click.echo(f"jointride: error: {message}", err=True)
         return 2
     except OSError as exc:  # the commands here read no files: an output was not written
         click.echo(f"jointride: error: output not written: {exc}", err=True)
         return EXIT_OUTPUT
     return 0
-
-
-#: Names that lived in the single-module CLI (``jointride.cli``) before 0.2: where they are now.
-_MOVED = {
-    **dict.fromkeys(("VEHICLES SLAB_LENGTH JOINT_WIDTH FAULT CONTACT TIRE_PRESSURE WHEEL_LOAD "
-                     "TIRE_WIDTH TIRE_RADIUS SPEED_RANGE IRI_SPEED IRI IRI_MEASURED JERK SLOPE "
-                     "PSI_MEASURED JOINT_COUNT SEED is_psi_index emit geometry_options "
-                     "vehicle_options output_options build_geometry vehicle_kwargs").split(),
-                    "jointride.cli.options"),
-    **dict.fromkeys(("joint_command sweep_command max_fault_command random_faults_command "
-                     "smooth_command calibrate_command demo_command SWEEP_KINDS "
-                     "SWEEP_RANGES").split(), "jointride.cli.model"),
-    # the output helpers are now the one converter of jointride.units (unit_of: key_unit)
-    "to_us": "jointride.units", "units_map": "jointride.units", "PSI_UNIT": "jointride.units",
-    "unit_of": "jointride.units",
-}
-
-
-def __getattr__(name: str) -> Any:
-    """Old names of ``jointride.cli`` (deprecated): re-exported from their new modules."""
-    if name in _MOVED:
-        import importlib
-
-        new = _MOVED[name]
-        attr = "key_unit" if name == "unit_of" else name
-        warnings.warn(f"jointride.cli.{name} is deprecated; use {new}.{attr} "
-                      "(the old path is removed in 0.3)", DeprecationWarning, stacklevel=2)
-        return getattr(importlib.import_module(new), attr)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = ["as_option", "cli", "main"]

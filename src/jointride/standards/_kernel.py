@@ -153,6 +153,15 @@ def has_compiled_code(disp: Any) -> bool:
 
     Any signature for this machine counts (for kernels always called with the same
     types, such as the file parser).  Internal numba API: a failure counts as "no".
+
+    Parameters
+    ----------
+    disp : numba dispatcher
+        The compiled kernel.
+
+    Returns
+    -------
+    bool
     """
     try:
         if disp.overloads:
@@ -164,7 +173,7 @@ def has_compiled_code(disp: Any) -> bool:
         return False
 
 
-#: Set by :func:`warm_up` while it compiles: ``True`` forces the compiled kernels.
+#: Set by :func:`compile_kernels` while it compiles: ``True`` forces the compiled kernels.
 _FORCE: bool | None = None
 
 
@@ -190,8 +199,13 @@ class compiled_engine:  # noqa: N801 - used as a context manager, like a functio
 
 
 def jit_forced() -> bool | None:
-    """``True``/``False`` when compiled kernels are forced on/off (:func:`warm_up`,
-    ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice)."""
+    """``True``/``False`` when compiled kernels are forced on/off (:func:`compile_kernels`,
+    ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice).
+
+    Returns
+    -------
+    bool or None
+    """
     if _FORCE is not None:
         return _FORCE
     env = os.environ.get("JOINTRIDE_JIT", "")
@@ -203,9 +217,19 @@ def use_compiled_parser(size: int) -> bool:
 
     Yes when forced (:func:`jit_forced`), for blocks of :data:`PARSE_JIT_MIN_BYTES`
     or more, when the parser module is already imported in this process (by
-    :func:`warm_up`, a long file, the ERD writer or a caller that uses it directly),
+    :func:`jointride.jit.warm_up`, a long file, the ERD writer or a caller that uses it
+    directly),
     or for blocks of :data:`PARSE_CACHED_MIN_BYTES` or more when it is in the disk
     cache; otherwise the reference (pandas) parser reads the block, with the same values.
+
+    Parameters
+    ----------
+    size : int
+        Length of the numeric block. [bytes]
+
+    Returns
+    -------
+    bool
     """
     forced = jit_forced()
     if forced is not None:
@@ -220,7 +244,17 @@ def use_compiled_parser(size: int) -> bool:
 
 
 def announce_compile(disp: Any, what: str, args: tuple | None = None) -> None:
-    """One line on stderr before a one-time compilation of ``disp`` (for ``args``)."""
+    """One line on stderr before a one-time compilation of ``disp`` (for ``args``).
+
+    Parameters
+    ----------
+    disp : numba dispatcher
+        The kernel about to be compiled.
+    what : str
+        What it is, for the message (``"E1926 kernel"``, ``"profile parser"``).
+    args : tuple, optional
+        The call's arguments (their types select the signature); default any signature.
+    """
     if what in _ANNOUNCED:
         return
     key = (what, None if args is None else _args_key(args))
@@ -265,41 +299,32 @@ def _use_jit(n: int, engine: str, probe: Any = None) -> bool:
     return n >= JIT_MIN_INTERVALS
 
 
-def warm_up(quiet: bool = False) -> float:
-    """Compile (or load from the disk cache) every kernel a measured profile needs. [s]
+def compile_kernels(elevation: Any, dx: float, jerk_models: list[tuple]) -> None:
+    """Compile (or load from the disk cache) the E1926 and jerk kernels. [-]
 
-    Runs the profile parser, the E1926 kernels (sequential and chunked, totals and
-    block sums, contiguous and strided elevations) and the jerk kernels once on a
-    short synthetic two-channel ERD file, with the argument types of real calls, so
-    that later calls on files of any size use the compiled kernels without a pause.
-    Worth it before a batch of many small files; a no-op cost (~0.5 s of loading)
-    once cached.  Returns the time taken.
+    Runs the sequential and chunked E1926 kernels (totals and block sums) on each
+    column of ``elevation`` (a strided and a contiguous one: both layouts of real
+    calls) and the jerk kernels on each model of ``jerk_models``
+    (:func:`jointride.profiles.jerk._jerk_setup` tuples, one per column), with the
+    compiled engine forced.  :func:`jointride.jit.warm_up` calls it.
+
+    Parameters
+    ----------
+    elevation : ndarray (n, 2)
+        Two profile channels. [m]
+    dx : float
+        Sample interval. [m]
+    jerk_models : list of tuple
+        The jerk simulation's inputs, one per channel.
     """
-    import tempfile
-    import time
-    from pathlib import Path
-
     global _FORCE
-    from ..io import read_profile, write_profile
-    from ..profile import Profile
-    from ..profiles.jerk import _jerk_setup
     from . import e1926
 
-    t0 = time.perf_counter()
-    if not quiet:
-        print("jointride: preparing the compiled kernels (once per install)", file=sys.stderr)
     old, _FORCE = _FORCE, True
     try:
-        dx = 0.025
-        n = 120_000  # > 2 MB of text: the parser's multi-chunk (parallel) path too
-        t = np.arange(n) * dx
-        two = np.stack([1e-3 * np.sin(t), 1e-3 * np.cos(0.7 * t)], axis=1)
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "warm.erd"
-            write_profile(Profile(two * 1000.0, dx, ["left", "right"]), path)
-            prof = read_profile(path)
         st, pr = e1926.transition_matrices(dx)
-        for y in (prof.elevation[:, 0], np.ascontiguousarray(prof.elevation[:, 1])):
+        for y, model in zip((elevation[:, 0], np.ascontiguousarray(elevation[:, 1])),
+                            jerk_models, strict=True):
             z0 = e1926.initial_state(y, dx)
             abs_rate_sum(y, dx, st, pr, z0, fast=False, engine="jit")
             abs_rate_block_sums(y, dx, st, pr, z0, 40, fast=False, engine="jit")
@@ -310,14 +335,12 @@ def warm_up(quiet: bool = False) -> float:
             for pool in (True, False):  # the pool kernel and the one-group kernel
                 _run_chunked(base, 1, 8, 0, np.zeros(1), parallel=pool)
                 _run_chunked(base, 1, 8, 40, out, parallel=pool)
-            model = _jerk_setup(y, dx, 80.0 / 3.6, "liu-wang")
             jerk_square_sum(*model, start=1, fast=False, engine="jit")
             z, dtf, phi, f0, f1, c, d, e, x0, gam = model
             with PARALLEL_LOCK:
                 jit._jerk_chunked(z, dtf, phi, f0, f1, c, d, e, x0, gam, 1, 1, 8)
     finally:
         _FORCE = old
-    return time.perf_counter() - t0
 
 
 # ---------------------------------------------------------------------------
@@ -462,6 +485,19 @@ def warmup_samples(st, tol: float = WARMUP_TOL) -> int:
     most ``||ST^W||_2`` times that state error at the chunk start (the free response
     of the Golden Car dies out, Sayers 1995).  Returns -1 if the model does not decay
     within :data:`MAX_WARMUP` intervals (e.g. an undamped custom vehicle).
+
+    Parameters
+    ----------
+    st : ndarray (4, 4)
+        State transition matrix of one interval
+        (:func:`jointride.standards.e1926.transition_matrices`).
+    tol : float
+        Largest norm of ``ST^W`` accepted. [-]
+
+    Returns
+    -------
+    int
+        W [intervals], or -1.
     """
     st = np.ascontiguousarray(st, dtype=np.float64)
     return _warmup_cached(st.tobytes(), float(tol))
@@ -472,6 +508,20 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, i
 
     The fast path needs every one of the ``ntask * LANES`` chunks to be at least
     :data:`MIN_CHUNK_WARMUPS` warm-up lengths long.
+
+    Parameters
+    ----------
+    n_intervals : int
+        Intervals of the profile.
+    st : ndarray (4, 4)
+        State transition matrix of one interval.
+    threads : int, optional
+        Lane groups wanted; default ``numba.get_num_threads()``.
+
+    Returns
+    -------
+    (int, int)
+        Lane groups (0: sequential) and the warm-up length W. [intervals]
     """
     w = warmup_samples(st)
     if w < 0:
@@ -560,7 +610,21 @@ def abs_rate_block_sums(
     one whose slope is ``(y[i+k] - y[i]) / (k dx)``); the last block may be partial;
     ``len = ceil((N - k) / block)``.  The mean IRI of block ``b`` is
     ``1000 * sums[b] / (intervals in b)`` [m/km]; ``block=1`` gives ``|z1 - z3|`` itself.
-    Arguments as :func:`abs_rate_sum`.
+
+    Parameters
+    ----------
+    y, dx, st, pr, z0
+        As in :func:`abs_rate_sum`: profile [m], sample interval [m], transition
+        matrices, initial state.
+    block : int
+        Intervals per block.
+    threads, fast, engine
+        As in :func:`abs_rate_sum`.
+
+    Returns
+    -------
+    ndarray
+        The sums per block. [m/m]
     """
     y, k, dx, st, pr, z0 = _prepare(y, dx, st, pr, z0)
     block = int(block)
@@ -695,13 +759,6 @@ def jerk_square_sum(
         ``g > 0``. [1/s]
     start : int
         First counted interval (negative values count as 0).
-
-    Returns
-    -------
-    total : float
-        ``sum (jp^2 + jm^2) / 2`` over the counted intervals. [m^2/s^6]
-    count : int
-        ``max(N - 1 - start, 0)`` intervals; the mean square is ``total / count``.
     threads : int, optional
         Lane groups for the fast path; default ``numba.get_num_threads()``.
     fast : bool
@@ -709,6 +766,13 @@ def jerk_square_sum(
         ``threads x LANES`` chunks covers ``MIN_CHUNK_WARMUPS`` warm-ups of ``PHI``.
     engine : {"auto", "jit", "numpy"}
         As :func:`abs_rate_sum`.
+
+    Returns
+    -------
+    total : float
+        ``sum (jp^2 + jm^2) / 2`` over the counted intervals. [m^2/s^6]
+    count : int
+        ``max(N - 1 - start, 0)`` intervals; the mean square is ``total / count``.
     """
     z = np.asarray(z, dtype=np.float64)
     if z.ndim != 1:

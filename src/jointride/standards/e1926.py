@@ -19,9 +19,10 @@ World Bank Technical Paper 46):
 Functions here work on one profile held as a NumPy array; the fast kernels in
 :mod:`jointride.standards._kernel` give the same numbers at memory speed.  This
 module is the one public door to them: :func:`abs_rate_sum`,
-:func:`abs_rate_block_sums`, :func:`jerk_square_sum`, :func:`jerk_loop`,
-:func:`warm_up` and the parser switches are imported from here, never from
-``_kernel`` (which compiles with numba on first use only).
+:func:`abs_rate_block_sums`, :func:`jerk_square_sum`, :func:`jerk_loop` and the
+parser switches are imported from here, never from ``_kernel`` (which compiles with
+numba on first use only).  Compiling everything ahead of a batch is
+:func:`jointride.jit.warm_up`, the JIT policy's module.
 """
 
 from __future__ import annotations
@@ -31,10 +32,11 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation
-from ..checks import check_spacing as _check_spacing
+from ..checks import (
+    as_elevation,
+    check_spacing,  # noqa: F401  (re-exported for the profile modules)
+)
 from ..errors import InputError
-from ..model.vehicle import PRESETS, QuarterCar, get_vehicle, state_space
 from ._kernel import _linear_states as linear_states  # noqa: F401  (exact blocked states)
 from ._kernel import (  # noqa: F401  (the public door to the kernels, module notes)
     abs_rate_block_sums,
@@ -44,8 +46,8 @@ from ._kernel import (  # noqa: F401  (the public door to the kernels, module no
     jerk_square_sum,
     jit_forced,
     use_compiled_parser,
-    warm_up,
 )
+from .quarter_car import PRESETS, QuarterCar, get_vehicle, state_space
 
 #: IRI reference speed, ASTM E1926 clause 3.1.4. [m/s]
 IRI_SPEED = 80.0 / 3.6
@@ -53,36 +55,6 @@ IRI_SPEED = 80.0 / 3.6
 BASE_LENGTH = 0.25
 #: Length over which the initial slope is taken, ASTM E1926 clause 8.4. [m]
 INIT_LENGTH = 11.0
-
-
-def check_spacing(spacing: float, field: str = "spacing") -> float:
-    """Validate a sample interval [m]; return it as float (:func:`jointride.checks.check_spacing`).
-
-    A finite real number > 0; booleans, text and arrays are refused.
-
-    Parameters
-    ----------
-    spacing : float
-        Sample interval. [m]
-    field : str
-        Name used in error messages.
-
-    Returns
-    -------
-    float
-        The sample interval. [m]
-
-    Raises
-    ------
-    InputError
-        For booleans, text, arrays, NaN, infinity and values <= 0.
-
-    Examples
-    --------
-    >>> check_spacing(0.25)
-    0.25
-    """
-    return _check_spacing(spacing, field)
 
 
 def base_samples(spacing: float) -> int:
@@ -170,7 +142,7 @@ def discretise(vehicle: str | QuarterCar, dt: float) -> tuple[NDArray, NDArray, 
     ``x[k+1] = PHI x[k] + F0 u[k] + F1 r[k]`` with ``r[k] = (u[k+1] - u[k]) / dt``:
     the exponential of ``[[A dt, B dt, 0], [0, 0, dt], [0, 0, 0]]`` (Franklin,
     Powell & Workman, *Digital Control of Dynamic Systems*, 3rd ed., 6.3), with
-    ``A, B`` of :func:`jointride.model.vehicle.state_space`.  ``PHI = e^{A dt}`` and
+    ``A, B`` of :func:`jointride.standards.quarter_car.state_space`.  ``PHI = e^{A dt}`` and
     ``F0 = A^-1 (PHI - I) B`` are E1926's ST and PR (input the slope, held over
     the interval, clause 8.3); the jerk simulation of measured profiles
     (:mod:`jointride.profiles.jerk`, input the elevation) uses all three.
