@@ -432,6 +432,15 @@ def faults_summary(record: Mapping[str, Any], units: str = "si") -> list[tuple[s
             continue
         rows.append((f"{name}: joints (measured)",
                      f"{d.get('n_joints', 'n/a')} ({d.get('n_measured', 'n/a')})"))
+        if any(k in d for k in ("n_predicted", "n_paired", "n_crack")):
+            rows.append((f"{name}: detected / from the other wheel path / predicted / cracks",
+                         f"{d.get('n_detected', 0)} / {d.get('n_paired', 0)} / "
+                         f"{d.get('n_predicted', 0)} / {d.get('n_crack', 0)}"))
+        lay = d.get("layout") or {}
+        parts = lay.get("sections") or ([lay] if lay.get("description") else [])
+        if parts:
+            rows.append((f"{name}: joint layout", "; ".join(
+                str(s.get("description", "")) for s in parts)))
         rows.append((f"{name}: slab length", _kv(d, "slab_length_m", units, 2)
                      + (f" ({d['slab_length_source']})" if d.get("slab_length_source") and
                         d.get("slab_length_m", d.get("slab_length_ft")) is not None else "")))

@@ -297,7 +297,9 @@ def faults_tables(records: Sequence[Mapping[str, Any]]) -> dict[str, Table]:
     -------
     dict of str to Table
         ``files``, ``channels`` (joints, slab length, fault statistics per channel),
-        ``joints`` (one row per joint: position, fault, flag), ``joint evidence``,
+        ``joints`` (one row per joint: position, fault, flag, origin, skew offset),
+        ``joint layouts`` (one row per part of the layout: pattern, period, ends),
+        ``joint evidence``,
         ``joint model`` (the paper's reading, with ``--model``), ``sections``
         (with ``--section-length``; the IRI of each wheel path in its own column),
         ``warnings``, ``header IRI`` and ``notes``. [-]
@@ -310,6 +312,7 @@ def faults_tables(records: Sequence[Mapping[str, Any]]) -> dict[str, Table]:
     [{'source': 'a.erd', 'channel': 'L', 'position_m': 4.5, 'fault_mm': 2.0, 'flag': 'ok'}]
     """
     files, channels, joints, evidence, model, sections = [], [], [], [], [], []
+    layouts: list[dict[str, Any]] = []
     for rec in records:
         src = rec.get("source")
         per = rec.get("channels", {})
@@ -323,6 +326,14 @@ def faults_tables(records: Sequence[Mapping[str, Any]]) -> dict[str, Table]:
             if isinstance(ch.get("joint_evidence"), Mapping):
                 evidence.append({"source": src, "channel": name,
                                  **_scalars(ch["joint_evidence"])})
+            lay = ch.get("layout")
+            if isinstance(lay, Mapping):  # one row per part of the layout along the profile
+                for part in lay.get("sections") or [lay]:
+                    layouts.append({"source": src, "channel": name,
+                                    **{k: (", ".join(f"{v:.3f}" for v in val)
+                                           if isinstance(val, list) else val)
+                                       for k, val in part.items()
+                                       if k != "sections" and not isinstance(val, dict)}})
             if isinstance(ch.get("model"), Mapping):
                 model.append({"source": src, "channel": name,
                               **{k: v for k, v in _scalars(ch["model"]).items()
@@ -338,7 +349,9 @@ def faults_tables(records: Sequence[Mapping[str, Any]]) -> dict[str, Table]:
                             flat[f"{c['channel']}_{k}"] = v
                 sections.append({"source": src, **flat, **head})
     tables = {"files": Table(files), "channels": Table(channels),
-              "joints": Table(joints, ["source", "channel", "position_m", "fault_mm", "flag"]),
+              "joints": Table(joints, ["source", "channel", "position_m", "fault_mm", "flag",
+                                       "origin"]),
+              "joint layouts": Table(layouts, ["source", "channel", "description"]),
               "joint evidence": Table(evidence), "joint model": Table(model)}
     if sections:
         tables["sections"] = Table(sections)

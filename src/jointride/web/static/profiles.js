@@ -104,6 +104,7 @@
       h += JR.card("mean |fault| " + name, c["mean_abs_fault" + fk], F);
     }
     h += `</div>`;
+    if (flt) h += layoutLines(flt, L, l);
     const warns = [...(iri.warnings || []), ...((flt && flt.warnings) || [])].map((w) => w.message || JSON.stringify(w));
     const notes = iri.notes || [];
     if (warns.length || notes.length) h += `<ul class="warnings">${[...new Set(warns)].map((w) => `<li>warning: ${JR.esc(w)}</li>`).join("")}${notes.map((n) => `<li>note: ${JR.esc(n)}</li>`).join("")}</ul>`;
@@ -113,7 +114,24 @@
     return h;
   }
 
-  function smoothingTable(flt, I, ir) {
+  // the joint layout found per channel, how its joints were found, and the skew
+function layoutLines(flt, L, l) {
+  let h = "";
+  for (const [name, c] of Object.entries(flt.channels)) {
+    if (c.error || !c.layout) continue;
+    const parts = (c.layout.sections || [c.layout]).map((s) =>
+      (s["start" + l] !== undefined ? JR.fmt(s["start" + l], 6) + "-" + JR.fmt(s["end" + l], 6) + " " + L + ": " : "") + JR.esc(s.description || ""));
+    const skew = c.pairing && c.pairing["skew_offset" + l] !== undefined && c.pairing["skew_offset" + l] !== null
+      ? `; skew to ${JR.esc(c.pairing.other_wheel_path)} ${JR.fmt(c.pairing["skew_offset" + l])} ${L}` : "";
+    h += `<p class="layout" data-layout="${JR.esc(name)}">${JR.esc(name)}: layout ${parts.join("; ")}. ` +
+      `${c.n_detected || 0} joints detected, ${c.n_paired || 0} from the other wheel path, ` +
+      `${c.n_predicted || 0} predicted by the layout (step too small to detect; measured there), ` +
+      `${c.n_crack || 0} faulted cracks${skew}.</p>`;
+  }
+  return h;
+}
+
+function smoothingTable(flt, I, ir) {
     let rows = "";
     for (const [name, c] of Object.entries(flt.channels)) {
       const m = c.model;
