@@ -277,3 +277,25 @@ def test_cli_pattern_option_and_record(tmp_path):
     assert bad.exit_code == 2 and "--pattern" in bad.output
     bare = CliRunner().invoke(faults_command, [str(path), "--pattern", "12,13"])
     assert bare.exit_code == 2
+
+
+def test_workbook_and_pdf_say_the_layout_and_the_origins():
+    from jointride.export.pdf import faults_summary
+    from jointride.export.xlsx import faults_tables
+
+    ch = {"channel": "L", "n_joints": 3, "n_measured": 3, "n_detected": 1, "n_predicted": 1,
+          "n_paired": 0, "n_crack": 1,
+          "layout": {"description": "uniform 4.50 m (14.8 ft)", "spacings_m": [4.5],
+                     "sections": [{"start_m": 0.0, "end_m": 20.0, "spacings_m": [4.5],
+                                   "description": "uniform 4.50 m (14.8 ft)"}]},
+          "joints": [{"position_m": 4.5, "fault_mm": 2.0, "flag": "ok", "origin": "detected"},
+                     {"position_m": 9.0, "fault_mm": 0.3, "flag": "predicted",
+                      "origin": "predicted"},
+                     {"position_m": 11.2, "fault_mm": 1.1, "flag": "crack", "origin": "crack"}]}
+    t = faults_tables([{"source": "a.erd", "channels": {"L": ch}}])
+    assert [r["origin"] for r in t["joints"].rows] == ["detected", "predicted", "crack"]
+    lay = t["joint layouts"].rows
+    assert lay[0]["description"] == "uniform 4.50 m (14.8 ft)" and lay[0]["spacings_m"] == "4.500"
+    rows = dict(faults_summary({"source": "a.erd", "channels": {"L": ch}}, units="si"))
+    assert rows["L: detected / from the other wheel path / predicted / cracks"] == "1 / 0 / 1 / 1"
+    assert rows["L: joint layout"] == "uniform 4.50 m (14.8 ft)"
