@@ -432,6 +432,8 @@ def _layout_text(d: dict[str, Any], units: str) -> list[str]:
                      f"path, {n['predicted']} predicted by the layout (step too small to "
                      f"detect, measured there), {n['crack']} faulted cracks")
     pr = d.get("pairing") or {}
+    if pr and not pr.get("paired", True):
+        lines.append(f"    wheel paths {pr.get('reason', 'not paired')}")
     skew = pr.get(f"skew_offset_{u}")
     if skew is not None:
         lines.append(f"    skew: {pr.get('other_wheel_path', 'the other path')} meets each joint "

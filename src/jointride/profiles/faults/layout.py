@@ -192,14 +192,15 @@ def estimate_slab_length(
         # the same reach of three estimates).
         # A fraction is taken only when the joints fill its grid evenly: counted along the
         # profile in steps of the fraction, the candidates fall in the k classes of the
-        # estimate's grid about equally (the least at least half the most); mid-slab cracks at
+        # estimate's grid about equally (the least at least half the most, tested with at
+        # least five candidates per class); mid-slab cracks at
         # the same place in many slabs fill one class of the half grid, not two.
         best_k, best_z = 1, -np.inf
         for k in range(1, 7):
             lk = est / k
             if lk < lo:
                 break
-            if k > 1:
+            if k > 1 and p.size >= 5 * k:  # (fewer candidates fill a grid unevenly anyway)
                 steps = np.concatenate([[0], np.cumsum(np.round(np.diff(p) / lk))]).astype(int)
                 classes = np.bincount(steps % k, minlength=k)
                 if classes.min() < 0.5 * classes.max():

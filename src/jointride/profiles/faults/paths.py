@@ -184,6 +184,14 @@ def _reconcile(
     return int(k)
 
 
+def _lined_up(first: FaultSurvey, second: FaultSurvey, offset: float) -> bool:
+    """Whether at least half the detected joints of the sparser path pair with the other's."""
+    da = np.array([o == "detected" for o in first.origins], dtype=bool)
+    db = np.array([o == "detected" for o in second.origins], dtype=bool)
+    ia, _ = pair_joints(first.joints[da], second.joints[db], offset, PAIR_TOLERANCE)
+    return bool(ia.size >= 0.5 * min(int(da.sum()), int(db.sum())) and ia.size >= 3)
+
+
 def _recover(
     target: FaultSurvey, other: FaultSurvey, offset: float, x_max: float, edge: float
 ) -> tuple[NDArray, list[str]]:
@@ -368,12 +376,19 @@ def survey_wheel_paths(
     tr = _transition(options.get("transition", 0.06))
     if sa.jointed and sb.jointed:
         off = skew_offset(sa, sb)
+        if not np.isfinite(off) or not _lined_up(sa, sb, off):
+            # the two paths' joints do not line up across the lane (not one lane's wheel
+            # paths, or a layout too irregular to pair): each path as surveyed, said so
+            note = {"other_wheel_path": "", "paired": False,
+                    "reason": ("not paired: fewer than half of the joints detected in both "
+                               "wheel paths line up across the lane (within "
+                               f"{PAIR_TOLERANCE} m after the skew)")}
+            return {na: replace(sa, pairing={**note, "other_wheel_path": nb}),
+                    nb: replace(sb, pairing={**note, "other_wheel_path": na})}
     elif sa.jointed or sb.jointed:
         off = 0.0  # nothing to pair: the other path's joints as they are
     else:
         return out
-    if not np.isfinite(off):
-        off = 0.0
     n_moved = 0
     if sa.jointed and sb.jointed:
         xs = {na: sa.joints.copy(), nb: sb.joints.copy()}
@@ -401,6 +416,7 @@ def survey_wheel_paths(
             "n_recovered": int(n_rec),
             "n_cracks_unconfirmed_dropped": int(n_dropped[name]),
             "n_conflicts_resolved": int(n_moved),
+            "paired": True,
             "layout_from_other_path": bool(not target.jointed),
         }
         evidence, slab = target.evidence, target.slab_length
