@@ -91,6 +91,7 @@ def find_joints(
     pattern: Any = None,
     cracks: bool = True,
     crack_threshold: float | None = None,
+    jointed: bool | None = None,
 ) -> JointDetection:
     """Decide whether a profile is a jointed pavement, and find its joints.
 
@@ -155,6 +156,11 @@ def find_joints(
         heavy-tailed roughness raises; a lower one, e.g. ``threshold``, where the cracks are
         confirmed otherwise, as :func:`~jointride.profiles.faults.survey_wheel_paths` does
         across the wheel paths]. [-]
+    jointed : bool, optional
+        The verdict when it is known from elsewhere (``True``: jointed, e.g. by the
+        candidates both wheel paths show, :func:`~jointride.profiles.faults.survey_wheel_paths`;
+        the grid filter and the layout still apply, unlike ``assume_jointed``); default: decided
+        here.
 
     Returns
     -------
@@ -176,6 +182,7 @@ def find_joints(
         pattern=pattern,
         cracks=cracks,
         crack_threshold=crack_threshold,
+        jointed=jointed,
         depth=0,
     )
 
@@ -197,9 +204,11 @@ def _find_joints(
     pattern: Any = None,
     cracks: bool = True,
     crack_threshold: float | None = None,
+    jointed: bool | None = None,
     depth: int = 0,
 ) -> JointDetection:
     """:func:`find_joints` at a depth of the segmentation of the profile into layouts."""
+    jointed_given = bool(jointed)  # the verdict from elsewhere; `jointed` is decided below
     y = _as_elevation(elevation)
     dx = check_spacing(spacing)
     t_hi = _positive(threshold, "threshold", "")
@@ -304,6 +313,11 @@ def _find_joints(
         if frac < MIN_PERIODIC_FRACTION:
             reason += (f"; {100 * on.mean():.0f} % of them lie on its grid (the others between "
                        "the joints: cracks or other events)")
+    if jointed_given and not jointed and not assume_jointed and length is not None \
+            and strong.size:
+        jointed = True
+        reason = (f"jointed, as given (a verdict from elsewhere); this profile alone: "
+                  f"{reason}")
     sc = np.sqrt(sig.score[strong])
     on_p50 = float(np.median(sc[on])) if on.any() else nan
     off_p50 = float(np.median(sc[~on])) if (~on).any() else nan

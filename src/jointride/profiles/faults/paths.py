@@ -184,6 +184,62 @@ def _reconcile(
     return int(k)
 
 
+def _coincident_slab_length(ys: dict[str, NDArray], spacing: float,
+                            options: dict[str, Any]) -> tuple[float, str] | None:
+    """A slab length from the strong candidates that both wheel paths show, or None. [m]
+
+    Where neither path alone is found jointed (heavy-tailed roughness puts steps of its own
+    among the joints of each path), the candidates of one path with a candidate of the other
+    within ``MAX_SKEW_OFFSET`` are kept (roughness steps are independent across the lane,
+    joints and cracks are not); their median offset is the skew, and those within
+    ``PAIR_TOLERANCE`` of it must show a slab length (:func:`estimate_slab_length`) that passes
+    the periodicity verdict (``z >= 8`` and ``F >= 0.3``, or at least half of them on its grid:
+    faulted cracks cross the lane too).
+
+    Returns
+    -------
+    (float, str) or None
+        The slab length [m] and the verdict in words.
+    """
+    from .detect import find_joints
+    from .layout import (
+        MIN_PERIODIC_FRACTION,
+        MIN_PERIODICITY_Z,
+        _on_grid,
+        estimate_slab_length,
+        periodicity,
+    )
+
+    keys = ("threshold", "exclusion", "window", "min_spacing", "estimator")
+    det_opts = {k: options[k] for k in keys if k in options}
+    (na, ya), (nb, yb) = ys.items()
+    xa = find_joints(ya, spacing, assume_jointed=True, **det_opts).positions
+    xb = find_joints(yb, spacing, assume_jointed=True, **det_opts).positions
+    ia, ib = pair_joints(xa, xb)
+    if ia.size < 8:
+        return None
+    off = float(np.median(xb[ib] - xa[ia]))
+    ia, ib = pair_joints(xa, xb, off, PAIR_TOLERANCE)
+    if ia.size < 8:
+        return None
+    x = np.sort(0.5 * (xa[ia] + xb[ib] - off))
+    length = estimate_slab_length(x, min_fit_fraction=0.2)
+    if length is None:
+        return None
+    span = (ya.size - 1) * spacing
+    tol = max(0.15, 0.05 * length)
+    f, f0, z = periodicity(x, length, tol, span)
+    on = float(_on_grid(x, length, tol).mean())
+    if not (np.isfinite(z) and z >= MIN_PERIODICITY_Z
+            and (f >= MIN_PERIODIC_FRACTION or on >= 0.5)):
+        return None
+    return float(length), (
+        f"jointed by the candidates both wheel paths show ({x.size} within "
+        f"{PAIR_TOLERANCE} m across the lane): {100 * f:.0f} % of their gaps fit a slab length "
+        f"of {length:.2f} m against {100 * f0:.0f} % by chance (z = {z:.1f}), {100 * on:.0f} % "
+        "on its grid")
+
+
 def _lined_up(first: FaultSurvey, second: FaultSurvey, offset: float) -> bool:
     """Whether at least half the detected joints of the sparser path pair with the other's."""
     da = np.array([o == "detected" for o in first.origins], dtype=bool)
@@ -330,7 +386,9 @@ def survey_wheel_paths(
     it only predicted, and every joint detected in the other path that it missed, is measured
     at the other path's position shifted by the skew (origin and flag ``"paired"``; the saw cut
     is where the other wheel path saw its step).  A path found not jointed takes the other's
-    joints.  A crack is kept only where it steps in both wheel paths (:func:`_confirm_cracks`).
+    joints.  Where neither path alone is jointed, a slab length both show (their coincident
+    candidates, :func:`_coincident_slab_length`) is tried on each.  A crack is kept only where it
+    steps in both wheel paths (:func:`_confirm_cracks`).
     Each survey's ``pairing`` says what was done; ``pair_offsets`` gives, per joint, the
     position of its pair in the other path minus its own (NaN when unpaired).
 
@@ -368,6 +426,19 @@ def survey_wheel_paths(
     out = {k: fault_survey(y, spacing, **options) for k, y in ys.items()}
     if not pair or len(out) != 2:
         return out
+    if not any(s.jointed for s in out.values()) and options.get("slab_length") is None \
+            and options.get("pattern") is None and not options.get("assume_jointed"):
+        found = _coincident_slab_length(ys, spacing, options)
+        if found is not None:  # each path again, on the slab length both show
+            length, why = found
+            again = {k: fault_survey(y, spacing, **{**options, "slab_length": length,
+                                                    "jointed": True})
+                     for k, y in ys.items()}
+            for s in again.values():
+                if s.evidence is not None and s.jointed:
+                    s.evidence.reason = f"{why}; {s.evidence.reason}"
+            if any(s.jointed for s in again.values()):
+                out = again
     (na, sa), (nb, sb) = out.items()
     dx = sa.spacing
     e, w = _windows(dx, options.get("exclusion", DEFAULT_EXCLUSION),

@@ -304,6 +304,7 @@ def fault_survey(
     pattern: Any = None,
     cracks: bool = True,
     crack_threshold: float | None = None,
+    jointed: bool | None = None,
 ) -> FaultSurvey:
     """Find the joints of a profile (unless ``joints`` is given) and measure their faults.
 
@@ -327,6 +328,8 @@ def fault_survey(
         Also find and measure faulted transverse cracks between the joints.
     crack_threshold : float, optional
         Detector level of a crack (:func:`find_joints`). [-]
+    jointed : bool, optional
+        The jointed-or-not verdict when known from elsewhere (:func:`find_joints`).
 
     Returns
     -------
@@ -356,6 +359,7 @@ def fault_survey(
             pattern=pattern,
             cracks=cracks,
             crack_threshold=crack_threshold,
+            jointed=jointed,
         )
         xj, length, evidence = det.positions, det.slab_length, det.evidence
         origin = det.origin
