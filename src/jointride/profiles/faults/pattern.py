@@ -168,13 +168,14 @@ def pattern_from_anchors(positions: ArrayLike, period: float, tol: float) -> Pat
     freq = {k: len(v) for k, v in comps.items()}
     total = sum(freq.values())
     m = max(k for k, v in freq.items() if v >= max(3, 0.1 * total) or v == max(freq.values()))
-    rows = comps[m]
+    rows = np.array(comps[m])
     ref = rows[0]
-    aligned = []
-    for r in rows:
-        shifts = [np.abs(np.roll(r, -s) - ref).sum() for s in range(m)]
-        aligned.append(np.roll(r, -int(np.argmin(shifts))))
-    a = np.median(np.array(aligned), axis=0)
+    # every composition rotated onto the first: the rotation of least total difference
+    cols = (np.arange(m)[None, :] + np.arange(m)[:, None]) % m  # rotation s: columns s, s+1, ..
+    diff = np.abs(rows[:, cols] - ref[None, None, :]).sum(axis=2)  # (rows, rotations)
+    best = np.argmin(diff, axis=1)
+    aligned = rows[np.arange(rows.shape[0])[:, None], cols[best]]
+    a = np.median(aligned, axis=0)
     a = a * period / a.sum()
     if a.max() - a.min() < 2 * tol:
         return Pattern((period / m,))
@@ -262,36 +263,39 @@ def assign_phases(
     m = pattern.m
     if x.size == 0:
         return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    n_max = int(np.ceil(n_max / m) * m)  # whole repeats: every phase reachable alike
     h = _hops(pattern, n_max)
     g = np.diff(x)
     sig2 = max(float(sigma), 1e-6) ** 2
     nn = np.arange(1, n_max + 1)
-    # cost[k, q, q'] minimised over n = q' - q mod m: evaluate every n once per gap
-    cost = np.zeros(m)
-    back = np.zeros((g.size, m), dtype=np.int64)
-    back_n = np.zeros((g.size, m), dtype=np.int64)
-    for k in range(g.size):
-        # c[q, n] for every start phase q and slab count n
-        c = (g[k] - h[:, 1:]) ** 2 / (2 * sig2 * nn) + MISS_COST * (nn - 1)
-        tot = cost[:, None] + c  # (q, n)
-        new = np.full(m, np.inf)
-        for q in range(m):
-            dest = (q + nn) % m
-            for qq in range(m):
-                sel = dest == qq
-                i = int(np.argmin(np.where(sel, tot[q], np.inf)))
-                if tot[q, i] < new[qq]:
-                    new[qq] = tot[q, i]
-                    back[k, qq] = q
-                    back_n[k, qq] = nn[i]
-        cost = new
+    # c[k, q, n]: the cost of gap k from phase q over n slabs
+    c = ((g[:, None, None] - h[None, :, 1:]) ** 2 / (2 * sig2 * nn[None, None, :])
+         + MISS_COST * (nn - 1)[None, None, :])
+    # per gap and start phase q, the best n of each residue j = (n - 1) mod m (destination
+    # phase (q + 1 + j) mod m): n_max / m candidates each
+    cr = c.reshape(g.size, m, n_max // m, m)
+    best_k = np.argmin(cr, axis=2)  # (gap, q, j)
+    colmin = np.take_along_axis(cr, best_k[:, :, None, :], axis=2)[:, :, 0, :]
+    q_idx = np.arange(m)[:, None]
+    jj = (np.arange(m)[None, :] - q_idx - 1) % m  # J[q, q']: residue from q to q'
     phases = np.zeros(x.size, dtype=np.int64)
     slabs = np.zeros(g.size, dtype=np.int64)
-    phases[-1] = int(np.argmin(cost))
-    for k in range(g.size - 1, -1, -1):
-        slabs[k] = back_n[k, phases[k + 1]]
-        phases[k] = back[k, phases[k + 1]]
-    resid = np.array([(g[k] - h[phases[k], slabs[k]]) / np.sqrt(slabs[k]) for k in range(g.size)])
+    if m == 1:  # no phases: each gap's best slab count on its own
+        slabs[:] = best_k[:, 0, 0] + 1
+    else:
+        cost = np.zeros(m)
+        back = np.zeros((g.size, m), dtype=np.int64)
+        for k in range(g.size):
+            vals = cost[:, None] + colmin[k][q_idx, jj]  # (q, q')
+            back[k] = np.argmin(vals, axis=0)
+            cost = vals[back[k], np.arange(m)]
+        phases[-1] = int(np.argmin(cost))
+        for k in range(g.size - 1, -1, -1):
+            q = back[k, phases[k + 1]]
+            j = (phases[k + 1] - q - 1) % m
+            slabs[k] = best_k[k, q, j] * m + j + 1
+            phases[k] = q
+    resid = (g - h[phases[:-1], slabs]) / np.sqrt(slabs)
     return phases, slabs, resid
 
 
