@@ -238,6 +238,14 @@ def test_format_rows_is_percent_g(digits: int) -> None:
     assert got == _pandas_text(v, digits)
 
 
+def test_format_rows_near_a_tie_that_carries():
+    # 0.995 is 0.99499999999999999556: two digits are 0.99; the double product 0.995 * 100
+    # rounds to 99.5 exactly, whose rounding carries into 100 (a digit more) and gave "1"
+    v = np.array([[0.995], [0.0995], [9.995], [99.95]])
+    assert b"".join(fp.format_rows(v, 2)) == _pandas_text(v, 2)
+    assert b"".join(fp.format_rows(v, 3)) == _pandas_text(v, 3)
+
+
 @settings(max_examples=100, deadline=None)
 @given(st.lists(finite, min_size=1, max_size=20), st.integers(1, 15))
 def test_format_rows_property(xs: list[float], digits: int) -> None:

@@ -514,6 +514,11 @@ def _digits_of(x, p, pow10):  # pragma: no cover - compiled
         if k > 22 or k < -22:
             return 0, X, False
         t = a * pow10[k] if k >= 0 else a / pow10[-k]
+        frac = t - np.floor(t)
+        # |t - exact| <= t * 2**-53 (one rounding): stay away from .5 by a margin, before the
+        # digit count is judged (0.995 * 100 rounds to 99.5 and would carry into 100)
+        if abs(frac - 0.5) <= t * 4.5e-16 + 1e-300:
+            return 0, X, False
         q = np.floor(t + 0.5)
         if q >= lo * 10.0:
             X += 1
@@ -521,10 +526,6 @@ def _digits_of(x, p, pow10):  # pragma: no cover - compiled
         if q < lo:
             X -= 1
             continue
-        frac = t - np.floor(t)
-        # |t - exact| <= t * 2**-53 (one rounding): stay away from .5 by a margin
-        if abs(frac - 0.5) <= t * 4.5e-16 + 1e-300:
-            return 0, X, False
         return np.int64(q), X, True
     return 0, X, False
 
