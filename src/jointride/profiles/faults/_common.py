@@ -45,10 +45,6 @@ def _as_elevation(elevation: ArrayLike, field_name: str = "elevation") -> NDArra
     return checks.as_elevation(elevation, field_name, allow_column=True)
 
 
-def _positive(value: Any, field_name: str, unit: str = "m") -> float:
-    return checks.check_positive(value, field_name, unit)
-
-
 def _windows(spacing: float, exclusion: Any, window: Any) -> tuple[float, float]:
     try:
         e = float(exclusion)
@@ -56,7 +52,7 @@ def _windows(spacing: float, exclusion: Any, window: Any) -> tuple[float, float]
         raise InputError(f"exclusion={exclusion!r}: expected a distance >= 0 m") from None
     if not np.isfinite(e) or e < 0:
         raise InputError(f"exclusion={exclusion!r}: expected a distance >= 0 m")
-    w = _positive(window, "window")
+    w = checks.check_positive(window, "window")
     if w <= e:
         raise InputError(
             f"window={window!r}: expected the outer edge of the fitting window to exceed "

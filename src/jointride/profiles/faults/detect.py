@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...checks import check_positive, check_spacing
 from ...errors import InputError
-from ...standards.e1926 import check_spacing
 from ._common import (
     _BLOCK,
     DEFAULT_ASSIST_THRESHOLD,
@@ -20,7 +20,6 @@ from ._common import (
     DEFAULT_THRESHOLD,
     DEFAULT_WINDOW,
     _as_elevation,
-    _positive,
 )
 from .layout import (
     ASSIST_FALSE_RATE,
@@ -211,19 +210,19 @@ def _find_joints(
     jointed_given = bool(jointed)  # the verdict from elsewhere; `jointed` is decided below
     y = _as_elevation(elevation)
     dx = check_spacing(spacing)
-    t_hi = _positive(threshold, "threshold", "")
-    t_lo = _positive(assist_threshold, "assist_threshold", "")
+    t_hi = check_positive(threshold, "threshold", "")
+    t_lo = check_positive(assist_threshold, "assist_threshold", "")
     if t_lo > t_hi:
         raise InputError(
             f"assist_threshold={assist_threshold!r}: expected a value <= threshold={threshold!r}"
         )
-    min_sp = _positive(min_spacing, "min_spacing")
-    tol_frac = _positive(slab_tolerance, "slab_tolerance", "(fraction of the slab length)")
+    min_sp = check_positive(min_spacing, "min_spacing")
+    tol_frac = check_positive(slab_tolerance, "slab_tolerance", "(fraction of the slab length)")
     if tol_frac >= 0.5:
         raise InputError(f"slab_tolerance={slab_tolerance!r}: expected a fraction < 0.5")
     given = slab_length is not None
     if slab_length is not None:
-        slab_length = _positive(slab_length, "slab_length")
+        slab_length = check_positive(slab_length, "slab_length")
         if slab_length < min_sp:
             raise InputError(
                 f"slab_length={slab_length!r}: expected at least min_spacing={min_sp} m"
@@ -386,7 +385,7 @@ def _find_joints(
             idx, origin, t_eff, layout_doc = _layout_stage(
                 idx, peaks, sig, dx, len(y), pat, tol, t_eff, t_strong, t_lo, t_hi,
                 min_sp, float(exclusion) + float(window), cracks,
-                t_strong if crack_threshold is None else _positive(crack_threshold,
+                t_strong if crack_threshold is None else check_positive(crack_threshold,
                                                                    "crack_threshold", ""))
     pos = np.empty(idx.size)
     found = origin != "predicted"
@@ -843,7 +842,7 @@ def _segment(
             regions[-1][1] = b
         else:
             regions.append([a, b])
-    main = {"start_m": 0.0, "end_m": float(span), **{k: layout_doc[k] for k in
+    main: dict[str, Any] = {"start_m": 0.0, "end_m": float(span), **{k: layout_doc[k] for k in
             ("description", "spacings_m", "period_m", "uniform") if k in layout_doc}}
     if not regions:
         return pos, origin, [main]

@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...checks import check_spacing
 from ...errors import InputError
-from ...standards.e1926 import check_spacing
 from ._common import (
     DEFAULT_EXCLUSION,
     DEFAULT_WINDOW,

@@ -18,7 +18,7 @@ Positions are from the first sample. [m]
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -85,6 +85,12 @@ def pair_joints(a: ArrayLike, b: ArrayLike, offset: float = 0.0,
     return ia_a[order], ib_a[order]
 
 
+def _detected(survey: FaultSurvey) -> NDArray:
+    """Positions of the joints a survey detected (not predicted, paired or cracks). [m]"""
+    return np.asarray(survey.joints)[np.array([o == "detected" for o in survey.origins],
+                                             dtype=bool)]
+
+
 def skew_offset(first: FaultSurvey, second: FaultSurvey) -> float:
     """Typical offset between the two wheel paths' crossings of a joint (second - first). [m]
 
@@ -102,9 +108,7 @@ def skew_offset(first: FaultSurvey, second: FaultSurvey) -> float:
     float
         Position in ``second`` minus position in ``first``. [m]
     """
-    da = np.array([o == "detected" for o in first.origins], dtype=bool)
-    db = np.array([o == "detected" for o in second.origins], dtype=bool)
-    xa, xb = first.joints[da], second.joints[db]
+    xa, xb = _detected(first), _detected(second)
     ia, ib = pair_joints(xa, xb)
     if ia.size < 3:
         return float("nan")
@@ -115,6 +119,24 @@ def skew_offset(first: FaultSurvey, second: FaultSurvey) -> float:
     return float(np.median(xb[ib] - xa[ia]))
 
 
+@dataclass(frozen=True)
+class _Meter:
+    """The fault measurement of either wheel path with one set of settings (see ``_measure``)."""
+
+    ys: dict[str, NDArray]
+    dx: float
+    exclusion: float
+    window: float
+    estimator: str
+    transition: float
+    noise: dict[str, tuple[float, float] | None]
+
+    def __call__(self, name: str, x: ArrayLike) -> tuple[NDArray, list[str], NDArray]:
+        """Faults [m], flags and exclusions [m] of wheel path ``name`` at the joints ``x``."""
+        return _measure(self.ys[name], self.dx, np.asarray(x, dtype=float), self.exclusion,
+                        self.window, self.estimator, self.transition, self.noise[name])
+
+
 #: Largest distance between the two wheel paths' positions of one joint whose positions
 #: disagree (beyond PAIR_TOLERANCE): the widest window about a predicted joint. [m]
 CONFLICT_WINDOW = 0.6
@@ -123,15 +145,9 @@ CONFLICT_WINDOW = 0.6
 def _reconcile(
     xs: dict[str, NDArray],
     orgs: dict[str, list[str]],
-    ys: dict[str, NDArray],
     names: tuple[str, str],
     off: float,
-    dx: float,
-    e: float,
-    w: float,
-    est: str,
-    tr: float,
-    noise: dict[str, tuple[float, float] | None],
+    meter: _Meter,
 ) -> int:
     """One position for a joint whose two wheel paths put it in different places.
 
@@ -165,8 +181,8 @@ def _reconcile(
     pa = xa[ia2]            # A's position, in A's frame
     pb = xb[ib2] - off      # B's position, in A's frame
     both = np.concatenate([pa, pb])
-    fa = _measure(ys[na], dx, both, e, w, est, tr, noise[na])[0]
-    fb = _measure(ys[nb], dx, both + off, e, w, est, tr, noise[nb])[0]
+    fa = meter(na, both)[0]
+    fb = meter(nb, both + off)[0]
     crit = np.minimum(np.abs(np.nan_to_num(fa)), np.abs(np.nan_to_num(fb)))
     k = ia2.size
     take_b = crit[k:] > crit[:k]
@@ -242,10 +258,9 @@ def _coincident_slab_length(ys: dict[str, NDArray], spacing: float,
 
 def _lined_up(first: FaultSurvey, second: FaultSurvey, offset: float) -> bool:
     """Whether at least half the detected joints of the sparser path pair with the other's."""
-    da = np.array([o == "detected" for o in first.origins], dtype=bool)
-    db = np.array([o == "detected" for o in second.origins], dtype=bool)
-    ia, _ = pair_joints(first.joints[da], second.joints[db], offset, PAIR_TOLERANCE)
-    return bool(ia.size >= 0.5 * min(int(da.sum()), int(db.sum())) and ia.size >= 3)
+    xa, xb = _detected(first), _detected(second)
+    ia, _ = pair_joints(xa, xb, offset, PAIR_TOLERANCE)
+    return bool(ia.size >= 0.5 * min(xa.size, xb.size) and ia.size >= 3)
 
 
 def _recover(
@@ -304,15 +319,9 @@ CRACK_CONFIRM_MIN = 0.0005
 def _confirm_cracks(
     rec: dict[str, tuple[NDArray, list[str]]],
     meas: dict[str, tuple[NDArray, list[str], NDArray]],
-    ys: dict[str, NDArray],
     names: tuple[str, str],
     off: float,
-    dx: float,
-    e: float,
-    w: float,
-    est: str,
-    tr: float,
-    noise: dict[str, tuple[float, float] | None],
+    meter: _Meter,
 ) -> dict[str, int]:
     """Keep the cracks that step in both wheel paths; add them where the other path missed them.
 
@@ -346,7 +355,7 @@ def _confirm_cracks(
             paired[ia] = True
             rest = ci[~paired]
             if rest.size:
-                ft, _, _ = _measure(ys[them], dx, x[rest] + shift, e, w, est, tr, noise[them])
+                ft = meter(them, x[rest] + shift)[0]
                 conf = (np.isfinite(ft) & (np.sign(ft) == np.sign(f[rest]))
                         & (np.abs(ft) >= np.maximum(CRACK_CONFIRM_FRACTION * np.abs(f[rest]),
                                                     CRACK_CONFIRM_MIN)))
@@ -367,7 +376,7 @@ def _confirm_cracks(
         org2 = [org2[i] for i in order]
         rec[me] = (x2, org2)
         if adds[me] or not ok.all():
-            meas[me] = _measure(ys[me], dx, x2, e, w, est, tr, noise[me])
+            meas[me] = meter(me, x2)
     return dropped
 
 
@@ -445,6 +454,7 @@ def survey_wheel_paths(
                     options.get("window", DEFAULT_WINDOW))
     est = _check_estimator(options.get("estimator", "gls"))
     tr = _transition(options.get("transition", 0.06))
+    meter = _Meter(ys, dx, e, w, est, tr, {na: sa.noise, nb: sb.noise})
     if sa.jointed and sb.jointed:
         off = skew_offset(sa, sb)
         if not np.isfinite(off) or not _lined_up(sa, sb, off):
@@ -464,16 +474,13 @@ def survey_wheel_paths(
     if sa.jointed and sb.jointed:
         xs = {na: sa.joints.copy(), nb: sb.joints.copy()}
         orgs = {na: sa.origins, nb: sb.origins}
-        n_moved = _reconcile(xs, orgs, ys, (na, nb), off, dx, e, w, est, tr,
-                             {na: sa.noise, nb: sb.noise})
+        n_moved = _reconcile(xs, orgs, (na, nb), off, meter)
         sa = replace(sa, joints=xs[na], origin=orgs[na])
         sb = replace(sb, joints=xs[nb], origin=orgs[nb])
     rec = {na: _recover(sa, sb, off, sa.length, e + w),
            nb: _recover(sb, sa, -off, sb.length, e + w)}
-    meas = {k: _measure(ys[k], dx, rec[k][0], e, w, est, tr, s.noise)
-            for k, s in ((na, sa), (nb, sb))}
-    n_dropped = _confirm_cracks(rec, meas, ys, (na, nb), off, dx, e, w, est, tr,
-                                {na: sa.noise, nb: sb.noise})
+    meas = {k: meter(k, rec[k][0]) for k in (na, nb)}
+    n_dropped = _confirm_cracks(rec, meas, (na, nb), off, meter)
     new: dict[str, FaultSurvey] = {}
     for name, target, other, shift in ((na, sa, sb, off), (nb, sb, sa, -off)):
         x, org = rec[name]

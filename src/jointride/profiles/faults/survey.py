@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ...standards.e1926 import check_spacing
+from ...checks import check_positive, check_spacing
 from ...units import MM_PER_M, UNITS, finite_or_none
 from ._common import (
     DEFAULT_ASSIST_THRESHOLD,
@@ -19,7 +19,6 @@ from ._common import (
     DEFAULT_WINDOW,
     FLAG_OK,
     _as_elevation,
-    _positive,
     _windows,
 )
 from .detect import find_joints
@@ -366,7 +365,7 @@ def fault_survey(
         noise = det.noise  # the detector's noise model serves the measurement too
     else:
         xj = np.sort(_check_joints(joints))
-        length = None if slab_length is None else _positive(slab_length, "slab_length")
+        length = None if slab_length is None else check_positive(slab_length, "slab_length")
         origin = ["given"] * int(np.size(xj))
     est = _check_estimator(estimator)
     faults, flags, used = _measure(y, dx, np.asarray(xj, dtype=float), e, w, est, tr, noise)
