@@ -41,7 +41,14 @@ from .options import (
     vehicle_kwargs,
     vehicle_options,
 )
-from .reports import exit_on_output_errors, pdf_single_file, report_options, write_sweep_reports
+from .reports import (
+    _write_reports,
+    _xlsx_path,
+    exit_on_output_errors,
+    pdf_single_file,
+    report_options,
+    write_sweep_reports,
+)
 
 
 @click.command("joint", short_help="One case: IRI three ways, jerk intensity and PSI.")
@@ -51,11 +58,22 @@ from .reports import exit_on_output_errors, pdf_single_file, report_options, wri
               help="Add the joints to a base road: an ISO 8608 class (A-H) or an IRI "
               "(e.g. 1.0m/km); reports the IRI increase and PSI reduction.")
 @click.option("--no-time-domain", is_flag=True, help="Skip the E1926 time-domain simulation.")
+@click.option("--xlsx", type=click.Path(dir_okay=False), default=None, metavar="FILE",
+              callback=_xlsx_path, help="Write the model as a live Excel workbook: input "
+              "cells and formulas (Eqs. 3-4, 9, 10, 12, base road, fault sweep).")
 @output_options
 def joint_command(as_json: bool, system: str, base_road: str | None, no_time_domain: bool,
-                  **kw: Any) -> None:
+                  xlsx: str | None = None, **kw: Any) -> None:
     """One case: IRI (Eq. 12, exact, E1926), sigma_J (Eq. 9) and PSI (Eq. 10)."""
     emit(joint_record(base_road, no_time_domain, **kw), as_json, system)
+    if xlsx:
+        from ..export.joint_workbook import write_joint_workbook
+
+        opts = dict(kw)
+        geo, tire = build_geometry(opts)
+        base = None if base_road is None else _base_road(base_road)
+        exit_on_output_errors(_write_reports(xlsx, lambda path: write_joint_workbook(
+            path, geo, base=base, tire=tire, **vehicle_kwargs(opts)), None, None))
 
 
 def joint_record(base_road: str | None, no_time_domain: bool, **kw: Any) -> dict[str, Any]:

@@ -156,7 +156,10 @@ _INPUTS: tuple[_Input, ...] = (
            "The sweep sheet runs the fault from 0 in 20 such steps."),
 )
 
-_FIRST_INPUT = 5
+#: The results block sits on top (rows 5-17), the inputs below it.
+_FIRST_RESULT = 5
+_N_RESULTS = 13
+_FIRST_INPUT = _FIRST_RESULT + _N_RESULTS + 2
 #: Cell of each input (defined name -> ``'Model'!$B$row``).
 INPUTS: dict[str, str] = {
     i.name: f"'{_MODEL}'!$B${_FIRST_INPUT + k}" for k, i in enumerate(_INPUTS)}
@@ -203,7 +206,7 @@ _FIRST_DERIVED = _FIRST_INPUT + len(_INPUTS) + 2
 DERIVED: dict[str, str] = {
     row[0]: f"'{_MODEL}'!$B${_FIRST_DERIVED + k}" for k, row in enumerate(_derived_rows())}
 
-_FIRST_PIECE = _FIRST_DERIVED + len(_derived_rows()) + 3  # below a title and header row
+_FIRST_PIECE = _FIRST_DERIVED + len(_derived_rows()) + 2  # below a header row
 
 
 def _piece_rows() -> list[tuple[str, str, str, str, str]]:
@@ -215,14 +218,14 @@ def _piece_rows() -> list[tuple[str, str, str, str, str]]:
     al, alt = 'Pattern="aligned"', 'Pattern="alternating"'
     bottom = "-(1-Contact_wc/Spacing)"  # the staircase's low point per unit fault, grade removed
     return [
-        ("1: [0, wc]", "=Contact_wc", "=Contact_wc/2",
+        ("1 [0, wc]", "=Contact_wc", "=Contact_wc/2",
          f"=IF({al},-1,IF({alt},0,{bottom}/2))", f"=IF({al},0,IF({alt},-1,{bottom}))"),
-        ("2: [wc, L + w0 or P]", f"=IF({alt},Spacing,Period)-Contact_wc",
+        ("2 [wc, L + w0 or P]", f"=IF({alt},Spacing,Period)-Contact_wc",
          f"=(Contact_wc+IF({alt},Spacing,Period))/2",
          f"=IF({al},0,IF({alt},-1/2,{bottom}/2))", f"=IF({al},0,IF({alt},0,-({bottom})))"),
-        ("3: [L + w0, L + w0 + wc]", f"=IF({alt},Contact_wc,0)", f"=IF({alt},Spacing+Contact_wc/2,0)",
+        ("3 [L + w0, L + w0 + wc]", f"=IF({alt},Contact_wc,0)", f"=IF({alt},Spacing+Contact_wc/2,0)",
          "=0", f"=IF({alt},1,0)"),
-        ("4: [L + w0 + wc, P]", f"=IF({alt},Period-Spacing-Contact_wc,0)",
+        ("4 [L + w0 + wc, P]", f"=IF({alt},Period-Spacing-Contact_wc,0)",
          f"=IF({alt},(Spacing+Contact_wc+Period)/2,0)", f"=IF({alt},1/2,0)", "=0"),
     ]
 
@@ -266,7 +269,6 @@ def _result_rows() -> list[tuple[str, str, str, str, str]]:
     ]
 
 
-_FIRST_RESULT = _FIRST_PIECE + 4 + 3
 #: Cell of each result, by the key of the CLI's record (``jointride joint --json``).
 RESULTS: dict[str, str] = {}
 _RESULT_KEYS = {"SigmaJ_joints": "sigma_j_m_per_s3", "PSI_joints": "psi", "IRI_Eq12": "iri_gaussian_m_per_km",
@@ -461,7 +463,11 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
     ws["A2"] = ("Change the yellow input cells; every other number is a formula and "
                 "recomputes (Excel, LibreOffice Calc). Written by jointride "
                 "(jointride joint --xlsx); docs/reports.md describes the sheets.")
-    _head(ws, _FIRST_INPUT - 1, ["Input", "Value", "Unit", "Allowed / note"], [44, 16, 10, 90])
+    ws["A3"] = "Check of the inputs"
+    ws["B3"] = "=Status"
+    ws["A3"].font = ws["B3"].font = Font(bold=True)
+    _head(ws, _FIRST_INPUT - 1, ["Input", "Value", "Unit", "Allowed / note"],
+          [46, 18, 10, 88, 2, 16, 14])
     fill = PatternFill("solid", fgColor=_INPUT_FILL)
     for k, spec in enumerate(_INPUTS):
         row = _FIRST_INPUT + k
@@ -486,13 +492,16 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
         _name(wb, spec.name, INPUTS[spec.name])
 
     # constant tables used by the formulas: the ISO 8608 classes
-    ws["F4"], ws["G4"] = "ISO 8608 class", "Gd(n0) [m^3]"
+    top = _FIRST_INPUT - 1
+    ws.cell(row=top, column=6, value="ISO 8608 class").font = Font(bold=True)
+    ws.cell(row=top, column=7, value="Gd(n0) [m^3]").font = Font(bold=True)
     for k, (letter, gd0) in enumerate(ISO_CLASSES.items()):
-        ws.cell(row=5 + k, column=6, value=letter)
-        ws.cell(row=5 + k, column=7, value=gd0)
-    _name(wb, "ClassLetters", f"'{_MODEL}'!$F$5:$F${4 + len(ISO_CLASSES)}")
-    _name(wb, "ClassGd0", f"'{_MODEL}'!$G$5:$G${4 + len(ISO_CLASSES)}")
-    ws["F14"] = "ISO 8608 Table 3 (geometric means of the classes)."
+        ws.cell(row=top + 1 + k, column=6, value=letter)
+        ws.cell(row=top + 1 + k, column=7, value=gd0).number_format = "0.000E+00"
+    last = top + len(ISO_CLASSES)
+    _name(wb, "ClassLetters", f"'{_MODEL}'!$F${top + 1}:$F${last}")
+    _name(wb, "ClassGd0", f"'{_MODEL}'!$G${top + 1}:$G${last}")
+    ws.cell(row=last + 1, column=6, value="ISO 8608 Table 3")
 
     _head(ws, _FIRST_DERIVED - 1, ["Derived (formulas)", "Value", "Unit", "Note"])
     for k, (name, label, formula, unit, note) in enumerate(_derived_rows()):
@@ -509,20 +518,22 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
         ws.cell(row=row, column=4, value=note)
         _name(wb, name, DERIVED[name])
 
-    top = _FIRST_PIECE - 2
-    ws.cell(row=top, column=1, value="One period of the profile: straight pieces "
-            "(Eqs. 13-14; elevations per unit scale s)").font = Font(bold=True)
-    _head(ws, _FIRST_PIECE - 1, ["Piece", "Width [m]", "Midpoint [m]", "Mean elevation / s [-]",
-                                 "Rise / s [-]"])
+    _head(ws, _FIRST_PIECE - 1, ["One period of the profile (Eqs. 13-14): straight pieces",
+                                 "Value", "Unit", "Note"])
+    row = _FIRST_PIECE
     for k, (label, width, mid, mean, rise) in enumerate(_piece_rows()):
-        row = _FIRST_PIECE + k
-        ws.cell(row=row, column=1, value=label)
-        for col, (tag, formula) in enumerate((("W", width), ("M", mid), ("Z", mean),
-                                              ("R", rise)), start=2):
-            ws.cell(row=row, column=col, value=formula)
-            from openpyxl.utils import get_column_letter
-
-            _name(wb, f"Pc{k + 1}_{tag}", f"'{_MODEL}'!${get_column_letter(col)}${row}")
+        for tag, what, formula, unit in (("W", "width", width, "m"),
+                                         ("M", "midpoint", mid, "m"),
+                                         ("Z", "mean elevation / s", mean, "-"),
+                                         ("R", "rise / s", rise, "-")):
+            ws.cell(row=row, column=1, value=f"Piece {label} {what}")
+            ws.cell(row=row, column=2, value=formula)
+            ws.cell(row=row, column=3, value=unit)
+            if tag == "W":
+                ws.cell(row=row, column=4, value="Elevations per unit scale s; "
+                        "a width of 0 m: the pattern has no such piece.")
+            _name(wb, f"Pc{k + 1}_{tag}", f"'{_MODEL}'!$B${row}")
+            row += 1
 
     _head(ws, _FIRST_RESULT - 1, ["Result (formulas)", "Value", "Unit", "Source"])
     for k, (name, label, formula, unit, note) in enumerate(_result_rows()):
@@ -534,7 +545,12 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
         ws.cell(row=row, column=3, value=unit)
         ws.cell(row=row, column=4, value=note)
         _name(wb, name, f"'{_MODEL}'!$B${row}")
-    ws.freeze_panes = "A5"
+    assert len(_result_rows()) == _N_RESULTS
+    # printed (and exported to PDF) as one landscape page wide
+    ws.page_setup.orientation = "landscape"
+    ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = 1, 0
+    ws.sheet_properties.pageSetUpPr.fitToPage = True
+    ws.print_area = f"A1:G{_FIRST_PIECE + 15}"
 
 
 def _status_formula() -> str:
