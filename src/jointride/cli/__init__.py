@@ -20,7 +20,39 @@ from ..errors import InputError
 from .options import as_option
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]},
+#: ``jointride --help`` lists the commands in these groups, in this order.
+COMMAND_GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("Joint model (Liu & Wang: PSI and IRI from the joint geometry)",
+     ("joint", "sweep", "max-fault", "random-faults", "smooth", "calibrate", "demo")),
+    ("Measured profiles (ERD, TxDOT PRO or CSV files)",
+     ("iri", "faults", "psd", "straightedge", "profilograph", "compare", "grind")),
+    ("Both in the browser", ("serve",)),
+)
+
+
+class _GroupedHelp(click.Group):
+    """A click group whose help lists the commands by :data:`COMMAND_GROUPS`, each with
+    its whole one-line summary (click cuts them at 45 characters)."""
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        listed: set[str] = set()
+        sections = [(title, list(names)) for title, names in COMMAND_GROUPS]
+        sections.append(("Other commands", [n for n in self.list_commands(ctx)
+                                            if not any(n in g for _, g in COMMAND_GROUPS)]))
+        for title, names in sections:
+            rows = []
+            for name in names:
+                command = self.get_command(ctx, name)
+                if command is None or command.hidden or name in listed:
+                    continue
+                listed.add(name)
+                rows.append((name, command.get_short_help_str(limit=1000)))
+            if rows:
+                with formatter.section(title):
+                    formatter.write_dl(rows)
+
+
+@click.group(cls=_GroupedHelp, context_settings={"help_option_names": ["-h", "--help"]},
              epilog=EXIT_STATUS_HELP)
 @click.version_option(package_name="jointride")
 def cli() -> None:

@@ -214,6 +214,13 @@ def _fmt(v: Any, unit: str, digits: int = 3) -> str:
     return f"{v:.{digits}g} {unit}".rstrip()
 
 
+def _pi(v: Any, unit: str) -> str:
+    """A Profile Index in fixed point: whole mm/km, in/mi to 0.1 (``PI 1710 mm/km``)."""
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "n/a"
+    return f"{v:.1f} {unit}" if unit == "in/mi" else f"{v:.0f} {unit}"
+
+
 def _compact(doc: dict[str, Any], part: Any) -> str:
     """``source: channel: ...; channel: ...`` with ``part(record)`` for each channel."""
     return f"{doc['source']}: " + "; ".join(f"{name}: {part(c)}"
@@ -464,13 +471,13 @@ def _pg_text(d: dict[str, Any], units: str) -> list[str]:
     lines = [f"{d['source']}:"]
     for name, c in d["channels"].items():
         lines.append(
-            f"  {name}: Profile Index {_fmt(c['profile_index' + pk], pu)} "
+            f"  {name}: Profile Index {_pi(c['profile_index' + pk], pu)} "
             f"(blanking band {_fmt(c['blanking_band' + bk], 'in' if us else 'mm')}, "
             f"trace {_fmt(c['trace_length' + lk], lu, 5)}), {c['n_bumps']} bump(s) over the "
             "template")
         for s in c["segments"][:40]:
             lines.append(f"    {s['start' + lk]:>10.2f}-{s['end' + lk]:<10.2f} {lu}: PI "
-                         f"{s['profile_index' + pk]:.3g} {pu}, {s['n_scallops']} scallop(s)")
+                         f"{_pi(s['profile_index' + pk], pu)}, {s['n_scallops']} scallop(s)")
         if len(c["segments"]) > 40:
             lines.append(f"    ... {len(c['segments']) - 40} more segments (--csv for all)")
         for b in c["bumps"][:40]:
@@ -525,7 +532,7 @@ class ProfilographJob(ChannelJob):
     def compact(self, doc: dict[str, Any]) -> str:
         """One line (see :class:`ChannelJob`)."""
         pu, pk = ("in/mi", "_in_per_mi") if self.units == "us" else ("mm/km", "_mm_per_km")
-        return _compact(doc, lambda c: f"Profile Index {_fmt(c['profile_index' + pk], pu)}, "
+        return _compact(doc, lambda c: f"Profile Index {_pi(c['profile_index' + pk], pu)}, "
                         f"{c['n_bumps']} bump(s) over the template")
 
     def plots(self, results: list[Any]) -> dict[str, bytes]:

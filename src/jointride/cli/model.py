@@ -171,6 +171,11 @@ def _output_path(suffix: str) -> Any:
     return check
 
 
+#: Why a sweep without ``--time-domain`` has no ``iri_e1926`` column (text; CSV and
+#: reports drop it too; ``--json`` keeps it as null for the web API's table).
+NO_TIME_DOMAIN = ("iri_e1926: not computed (the ASTM E1926 time-domain simulation per row "
+                  "takes --time-domain); iri_exact_ma is the same IRI in steady state")
+
 SWEEP_KINDS = {"fault": "length", "joint-width": "length", "contact-length": "length",
                "tire-pressure": "pressure", "slab-length": "length", "speed": "speed"}
 #: Plausible range (jointride.checks.RANGES) of each swept parameter's values.
@@ -215,6 +220,8 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
     shown = table
     if system == "us":
         shown = to_us(table)
+    if not time_domain:  # not simulated: said once under the table, not a column of NaN
+        shown = shown.drop(columns=[c for c in shown.columns if c.startswith("iri_e1926")])
     if csv_path:
         from ..atomic import atomic_write
 
@@ -243,6 +250,8 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
     else:
         click.echo("Units in the column names (docs/nomenclature.md); PSI 0-5")
         click.echo(shown.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+        if not time_domain:
+            click.echo(NO_TIME_DOMAIN)
     exit_on_output_errors(report_errors)
 
 
@@ -352,7 +361,14 @@ def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, 
 
     The base road (--base-road) sets what the joints are added to; --fault is not used.
     """
-    emit(max_fault_record(target, limit_text, vehicle, speed, base_road, **kw), as_json, system)
+    record = max_fault_record(target, limit_text, vehicle, speed, base_road, **kw)
+    geo, _ = build_geometry(dict(kw))  # the inputs echoed first, as ``joint`` prints them
+    car = resolve_vehicle(vehicle, dict(kw))
+    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
+              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
+              "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": float(speed),
+              "base_road": base_road}
+    emit({**inputs, **record}, as_json, system)
 
 
 def max_fault_record(target: str, limit_text: str, vehicle: str, speed: float, base_road: str,
@@ -446,6 +462,16 @@ def random_faults_command(n_joints: int, mean: float, sd: float, seed: int,
     emit(res.to_dict(), as_json, system)
 
 
+#: Why a ``smooth`` result is not defined (NaN), by record key.
+SMOOTH_NAN_REASONS = {
+    "psi_smoothed_printed_eq18": "not defined: Eq. 18 as printed, sqrt(PSI_m^2 - PSI_o^2), "
+    "is the root of a negative number when the joints alone (PSI_o) rate above the "
+    "measured road (PSI_m); psi_smoothed is the consistent form (docs/model.md)",
+    "iri_smoothed_folded_m_per_km": "not defined: the measured IRI is below the joints' own "
+    "IRI, so no base road gives it (the folded-normal inverse has no solution)",
+}
+
+
 @click.command("smooth", short_help="What grinding or sealing the joints would give.")
 @click.option("--iri", "iri_m", type=IRI_MEASURED, required=True,
               help="Measured IRI of the road with its joints (e.g. 2.4m/km, 150in/mi).")
@@ -478,7 +504,15 @@ def smooth_command(iri_m: float, sigma_j_m: float | None, psi_m: float | None, v
             raise InputError("--sigma-j: give the measured jerk intensity or --psi")
         sigma_j_m = indices.sigma_j_from_psi(psi_m, s0)
     res = smoothing_what_if(geo, iri_m, sigma_j_m, vehicle=vehicle, speed=speed, sigma_j0=s0)
-    emit(res.to_dict(), as_json, system)
+    record = res.to_dict()
+    notes = [f"{key}: {why}" for key, why in SMOOTH_NAN_REASONS.items()
+             if not np.isfinite(record[key])]
+    if as_json:
+        emit({**record, "notes": "; ".join(notes)} if notes else record, as_json, system)
+        return
+    emit({k: v for k, v in record.items() if np.isfinite(v)}, as_json, system)
+    for line in notes:
+        click.echo(f"note: {line}")
 
 
 @click.command("calibrate", short_help="Fit the jerk threshold sigma_J0 to PSR = 5 exp(-0.26 IRI).")

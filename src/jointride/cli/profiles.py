@@ -30,7 +30,7 @@ import click
 from ..batch import EXIT_STATUS_HELP
 from ..checks import RANGES
 from ..errors import InputError
-from ..units import us_key
+from ..units import UNITS, us_key
 from .options import Quantity
 from .reports import report_options
 
@@ -152,11 +152,14 @@ def _iri_text(path: str, rep: Any, units: str) -> list[str]:
             f"  localized roughness {name} (> {sp.threshold * iff:.3g} {iu}, window "
             f"{sp.window * lf:.3g} {lu}): {len(sp)} spot(s), {sp.total_length * lf:.2f} {lu}"
         )
+    us = units == "us"
+    jerk_u, jerk_f = ("ft/s^3", 1.0 / UNITS["length"]["ft"]) if us else ("m/s^3", 1.0)
+    speed_u, speed_f = ("mph", 1.0 / UNITS["speed"]["mph"]) if us else ("km/h", 3.6)
     for name, p in rep.psi.items():
         if p.valid:
             lines.append(
-                f"  PSI {name}: {p.psi:.2f} (0-5 scale; sigma_J {p.sigma_j:.4g} m/s^3 at "
-                f"{p.speed * 3.6:.0f} km/h, {p.vehicle})"
+                f"  PSI {name}: {p.psi:.2f} (0-5 scale; sigma_J {p.sigma_j * jerk_f:.4g} "
+                f"{jerk_u} at {p.speed * speed_f:.0f} {speed_u}, {p.vehicle})"
             )
         else:
             lines.append(f"  PSI {name}: n/a [{p.reason}]")

@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -165,7 +166,7 @@ INPUTS: dict[str, str] = {
     i.name: f"'{_MODEL}'!$B${_FIRST_INPUT + k}" for k, i in enumerate(_INPUTS)}
 
 
-def _derived_rows() -> list[tuple[str, str, str, str, str]]:
+def _derived_rows() -> list[tuple[str, str, str | None, str, str]]:
     """(name, label, formula, unit, note) of the derived block (SI values used below)."""
     return [
         ("JointWidth", "Joint width w0", "=JointWidthMM/1000", "m", ""),
@@ -177,7 +178,8 @@ def _derived_rows() -> list[tuple[str, str, str, str, str]]:
         ("Spacing", "Joint spacing L + w0", "=SlabLength+JointWidth", "m", ""),
         ("Period", "Period P", '=IF(Pattern="alternating",2,1)*Spacing', "m",
          "Alternating: two slabs (Eq. 14)."),
-        ("Dip_depth", "Aligned-joint dip w0^3/(24 R wc)", "=JointWidth^3/(24*TireRadius*Contact_wc)", "m",
+        ("Dip_depth", "Aligned-joint dip w0^3/(24 R wc)",
+         "=JointWidth^3/(24*TireRadius*Contact_wc)", "m",
          "Eq. 13."),
         ("Scale", "Profile scale s", '=IF(Pattern="aligned",Dip_depth,Fault)', "m",
          "c_n = s * (coefficient of the unit profile); the sweep scales it."),
@@ -223,7 +225,8 @@ def _piece_rows() -> list[tuple[str, str, str, str, str]]:
         ("2 [wc, L + w0 or P]", f"=IF({alt},Spacing,Period)-Contact_wc",
          f"=(Contact_wc+IF({alt},Spacing,Period))/2",
          f"=IF({al},0,IF({alt},-1/2,{bottom}/2))", f"=IF({al},0,IF({alt},0,-({bottom})))"),
-        ("3 [L + w0, L + w0 + wc]", f"=IF({alt},Contact_wc,0)", f"=IF({alt},Spacing+Contact_wc/2,0)",
+        ("3 [L + w0, L + w0 + wc]", f"=IF({alt},Contact_wc,0)",
+         f"=IF({alt},Spacing+Contact_wc/2,0)",
          "=0", f"=IF({alt},1,0)"),
         ("4 [L + w0 + wc, P]", f"=IF({alt},Period-Spacing-Contact_wc,0)",
          f"=IF({alt},(Spacing+Contact_wc+Period)/2,0)", f"=IF({alt},1/2,0)", "=0"),
@@ -234,7 +237,8 @@ def _result_rows() -> list[tuple[str, str, str, str, str]]:
     """(name, label, formula, unit, source) of the results block."""
     fn = f"'{_WAVE}'"
     return [
-        ("SigmaJ_joints", "Jerk intensity sigma_J (joints)", "=Scale*SQRT(0.5*SUM(JerkSum1))", "m/s^3",
+        ("SigmaJ_joints", "Jerk intensity sigma_J (joints)", "=Scale*SQRT(0.5*SUM(JerkSum1))",
+         "m/s^3",
          "Eq. 9: sqrt(sum A_n^2 w^6 |Hs|^2 / 2)."),
         ("PSI_joints", "PSI (joints)",
          "=IF(SigmaJ_joints<=0,5,MAX(0,MIN(5,5-Beta*LOG10(SigmaJ_joints/SigmaJ0))))", "0-5",
@@ -250,13 +254,15 @@ def _result_rows() -> list[tuple[str, str, str, str, str]]:
         ("Sigma_rate", "RMS suspension rate of the base road", "=SQRT(Base_Gd0*RateInt1)", "m/m",
          "Integral of Gd(n) |k Hr M|^2 dn (Base road sheet)."),
         ("IRI_total", "IRI of joints on the base road",
-         f"=IF(BaseKind=\"{_KIND_NONE}\",IRI_exact_MA,1000*AVERAGE({fn}!$E$2:$E${WAVE_POINTS + 1}))",
+         f"=IF(BaseKind=\"{_KIND_NONE}\",IRI_exact_MA,"
+         f"1000*AVERAGE({fn}!$E$2:$E${WAVE_POINTS + 1}))",
          "m/km", "Mean over a period of E|mu + X| (folded normal), X the base road's rate."),
         ("IRI_increase", "IRI increase due to the joints", "=IRI_total-IRI_base", "m/km",
          "Figure 4's quantity."),
         ("SigmaJ_base", "sigma_J of the base road", "=SQRT(Base_Gd0*JerkInt1)", "m/s^3",
          "Eq. 9 with the continuous spectrum, seen through the contact length."),
-        ("SigmaJ_total", "sigma_J of joints on the base road", "=SQRT(SigmaJ_base^2+SigmaJ_joints^2)",
+        ("SigmaJ_total", "sigma_J of joints on the base road",
+         "=SQRT(SigmaJ_base^2+SigmaJ_joints^2)",
          "m/s^3", "Independent: variances add."),
         ("PSI_base", "PSI of the base road",
          "=IF(SigmaJ_base<=0,5,MAX(0,MIN(5,5-Beta*LOG10(SigmaJ_base/SigmaJ0))))", "0-5",
@@ -271,7 +277,8 @@ def _result_rows() -> list[tuple[str, str, str, str, str]]:
 
 #: Cell of each result, by the key of the CLI's record (``jointride joint --json``).
 RESULTS: dict[str, str] = {}
-_RESULT_KEYS = {"SigmaJ_joints": "sigma_j_m_per_s3", "PSI_joints": "psi", "IRI_Eq12": "iri_gaussian_m_per_km",
+_RESULT_KEYS = {"SigmaJ_joints": "sigma_j_m_per_s3", "PSI_joints": "psi",
+                "IRI_Eq12": "iri_gaussian_m_per_km",
                 "IRI_exact_MA": "iri_exact_ma_m_per_km", "IRI_base": "iri_base_m_per_km",
                 "Sigma_rate": "sigma_r_m_per_m", "IRI_total": "iri_total_m_per_km",
                 "IRI_increase": "iri_increase_m_per_km",
@@ -440,7 +447,7 @@ def _name(wb: Any, name: str, ref: str) -> None:
     wb.defined_names[name] = DefinedName(name, attr_text=ref)
 
 
-def _head(ws: Any, row: int, labels: list[str], widths: list[float] | None = None) -> None:
+def _head(ws: Any, row: int, labels: list[str], widths: Sequence[float] | None = None) -> None:
     from openpyxl.styles import Font, PatternFill
 
     for col, text in enumerate(labels, start=1):
@@ -506,14 +513,9 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
     _head(ws, _FIRST_DERIVED - 1, ["Derived (formulas)", "Value", "Unit", "Note"])
     for k, (name, label, formula, unit, note) in enumerate(_derived_rows()):
         row = _FIRST_DERIVED + k
-        if name == "NRows":
-            formula = rows
-        elif name == "NRateRows":
-            formula = rate_rows
-        elif name == "Status":
-            formula = _status_formula()
+        fixed = {"NRows": rows, "NRateRows": rate_rows, "Status": _status_formula()}
         ws.cell(row=row, column=1, value=label)
-        ws.cell(row=row, column=2, value=formula)
+        ws.cell(row=row, column=2, value=fixed.get(name, formula))
         ws.cell(row=row, column=3, value=unit)
         ws.cell(row=row, column=4, value=note)
         _name(wb, name, DERIVED[name])
@@ -691,7 +693,8 @@ def _write_base(wb: Any, ws: Any) -> None:
         ws.cell(row=r, column=9, value=re)
         ws.cell(row=r, column=10, value=im)
         env = f"(B{r}*Contact_wc/2)"
-        ws.cell(row=r, column=11, value=f"=C{r}*H{r}^6*(Jerk_k2^2+H{r}^2*Jerk_c^2)*(Jerk_k1^2+H{r}^2*Jerk_ct^2)"
+        ws.cell(row=r, column=11, value=f"=C{r}*H{r}^6*(Jerk_k2^2+H{r}^2*Jerk_c^2)"
+                f"*(Jerk_k1^2+H{r}^2*Jerk_ct^2)"
                 f"/(I{r}^2+J{r}^2)*(SIN({env})/{env})^2")
         if i < BASE_GRID - 1:
             ws.cell(row=r, column=12, value=f"=(G{r}+G{r + 1})/2*(A{r + 1}-A{r})")
