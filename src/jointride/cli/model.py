@@ -465,9 +465,10 @@ def random_faults_command(n_joints: int, mean: float, sd: float, seed: int,
 #: Why a ``smooth`` result is not defined (NaN), by record key.
 SMOOTH_NAN_REASONS = {
     "psi_smoothed_printed_eq18": "not defined: Eq. 18 as printed, sqrt(PSI_m^2 - PSI_o^2), "
-    "is the root of a negative number when the joints alone (PSI_o) rate above the "
-    "measured road (PSI_m); psi_smoothed is the consistent form (docs/model.md)",
-    "iri_smoothed_folded_m_per_km": "not defined: the measured IRI is below the joints' own "
+    "needs PSI_m >= PSI_o, and a road with its joints rates below the joints alone "
+    "(PSI_m = {psi_measured:.2f}, PSI_o = {psi_joints:.2f}); psi_smoothed is the consistent "
+    "form (docs/model.md)",
+    "iri_smoothed_folded_m_per_km": "not defined: the measured IRI is below the joints' exact "
     "IRI, so no base road gives it (the folded-normal inverse has no solution)",
 }
 
@@ -505,7 +506,9 @@ def smooth_command(iri_m: float, sigma_j_m: float | None, psi_m: float | None, v
         sigma_j_m = indices.sigma_j_from_psi(psi_m, s0)
     res = smoothing_what_if(geo, iri_m, sigma_j_m, vehicle=vehicle, speed=speed, sigma_j0=s0)
     record = res.to_dict()
-    notes = [f"{key}: {why}" for key, why in SMOOTH_NAN_REASONS.items()
+    values = {"psi_measured": res.psi_m,
+              "psi_joints": float(indices.psi(res.sigma_j_o, s0))}
+    notes = [f"{key}: {why.format(**values)}" for key, why in SMOOTH_NAN_REASONS.items()
              if not np.isfinite(record[key])]
     if as_json:
         emit({**record, "notes": "; ".join(notes)} if notes else record, as_json, system)
