@@ -52,18 +52,18 @@ BASE_KEYS = ("iri_base_m_per_km", "iri_total_m_per_km", "iri_increase_m_per_km",
              "sigma_j_base_m_per_s3", "sigma_j_total_m_per_s3", "psi_base", "psi_total",
              "psi_reduction")
 
-#: CLI cases: (id, options).  Patterns, tire or contact length, vehicles, base roads.
+#: CLI cases: (id, options).  The three patterns, tire or contact length, the Liu & Wang
+#: vehicle for jerk and (non-standard) for IRI at another speed, base roads as an ISO
+#: class and as an IRI (the changed copy below: a third).
 CASES = [
     ("staircase-default", ["--fault=3mm"]),
     ("alternating-c", ["--pattern=alternating", "--slab-length=6m", "--fault=5mm",
                        "--contact-length=150mm", "--speed=100km/h", "--base-road=C"]),
     ("aligned-iri", ["--pattern=aligned", "--joint-width=20mm", "--base-road=1.5m/km"]),
-    ("staircase-liu-wang", ["--fault=2mm", "--vehicle=liu-wang", "--sigma-j0=5",
-                            "--beta=3", "--tire-pressure=300kPa", "--wheel-load=5kN",
-                            "--base-road=B"]),
-    ("staircase-iri-nonstandard", ["--fault=4mm", "--slab-length=3.7m",
-                                   "--iri-vehicle=liu-wang", "--iri-speed=60km/h",
-                                   "--speed=60km/h"]),
+    ("staircase-custom", ["--fault=2mm", "--slab-length=3.7m", "--vehicle=liu-wang",
+                          "--sigma-j0=5", "--beta=3", "--tire-pressure=300kPa",
+                          "--wheel-load=5kN", "--iri-vehicle=liu-wang", "--iri-speed=60km/h",
+                          "--speed=60km/h"]),
 ]
 
 
@@ -207,6 +207,21 @@ def test_fault_sweep_rows_equal_the_model(recalculated):
     assert row[1] == pytest.approx(res.sigma_j, rel=REL)
     assert row[2] == pytest.approx(res.psi, rel=REL)
     assert row[3] == pytest.approx(res.iri_gaussian, rel=REL)
+
+
+def test_fault_sweep_on_a_base_road_equals_the_model(recalculated):
+    """Alternating 6 m slabs on ISO class C at 100 km/h: the row at fault 1 mm (2 x 0.5 mm)."""
+    books, _ = recalculated
+    ws = books["alternating-c"]["Fault sweep"]
+    row = next(ws.iter_rows(min_row=5, max_row=5, values_only=True))
+    assert row[0] == pytest.approx(1.0)
+    geo = JointGeometry(6.0, 0.01, 0.001, contact_length=0.15, pattern="alternating")
+    res = joints_on_base_road(geo, base_road("C"), speed=100 / 3.6)
+    assert row[4] == pytest.approx(res.sigma_j_total, rel=REL)
+    assert row[5] == pytest.approx(res.psi_total, rel=REL)
+    assert row[6] == pytest.approx(res.psi_reduction, rel=REL)
+    assert row[7] == pytest.approx(res.iri_total, rel=REL)
+    assert row[8] == pytest.approx(res.iri_increase, rel=REL, abs=1e-12)
 
 
 def test_truncated_sheet_says_so(recalculated):

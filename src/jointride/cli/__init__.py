@@ -19,7 +19,6 @@ from ..batch import EXIT_INTERRUPTED, EXIT_OUTPUT, EXIT_STATUS_HELP
 from ..errors import InputError
 from .options import as_option
 
-
 #: ``jointride --help`` lists the commands in these groups, in this order.
 COMMAND_GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("Joint model (Liu & Wang: PSI and IRI from the joint geometry)",

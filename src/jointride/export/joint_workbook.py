@@ -534,7 +534,7 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
             if tag == "W":
                 ws.cell(row=row, column=4, value="Elevations per unit scale s; "
                         "a width of 0 m: the pattern has no such piece.")
-            _name(wb, f"Pc{k + 1}_{tag}", f"'{_MODEL}'!$B${row}")
+            _name(wb, f"Piece{k + 1}_{tag}", f"'{_MODEL}'!$B${row}")
             row += 1
 
     _head(ws, _FIRST_RESULT - 1, ["Result (formulas)", "Value", "Unit", "Source"])
@@ -593,17 +593,17 @@ def _write_harmonics(wb: Any, ws: Any, rows: int, rate_rows: int) -> None:
         ws.cell(row=r, column=2, value=f"=IF(A{r}<=NHarm,1,0)")
         ws.cell(row=r, column=3, value=f"=2*PI()*A{r}/Period")
         for j in range(4):
-            t = f"(C{r}*Pc{j + 1}_W/2)"
-            w, z, rise = f"Pc{j + 1}_W", f"Pc{j + 1}_Z", f"Pc{j + 1}_R"
+            t = f"(C{r}*Piece{j + 1}_W/2)"
+            w, z, rise = f"Piece{j + 1}_W", f"Piece{j + 1}_Z", f"Piece{j + 1}_R"
             ws.cell(row=r, column=4 + 2 * j, value=f"=IF({w}=0,0,{z}*SIN({t})/{t})")
             ws.cell(row=r, column=5 + 2 * j,
                     value=f"=IF({w}=0,0,-{rise}/2*IF(ABS({t})<0.001,{t}/3-{t}^3/30,"
                     f"(SIN({t})-{t}*COS({t}))/{t}^2))")
         re_terms, im_terms = [], []
         for j, (a, b) in enumerate((("D", "E"), ("F", "G"), ("H", "I"), ("J", "K"))):
-            km = f"C{r}*Pc{j + 1}_M"
-            re_terms.append(f"Pc{j + 1}_W*(COS({km})*{a}{r}+SIN({km})*{b}{r})")
-            im_terms.append(f"Pc{j + 1}_W*(COS({km})*{b}{r}-SIN({km})*{a}{r})")
+            km = f"C{r}*Piece{j + 1}_M"
+            re_terms.append(f"Piece{j + 1}_W*(COS({km})*{a}{r}+SIN({km})*{b}{r})")
+            im_terms.append(f"Piece{j + 1}_W*(COS({km})*{b}{r}-SIN({km})*{a}{r})")
         ws.cell(row=r, column=12, value="=2/Period*(" + "+".join(re_terms) + ")")
         ws.cell(row=r, column=13, value="=2/Period*(" + "+".join(im_terms) + ")")
         ws.cell(row=r, column=14, value=f"=1000*ABS(Scale)*SQRT(L{r}^2+M{r}^2)")
