@@ -43,8 +43,8 @@ from jointride.model.vehicle import get_vehicle
 #: order and in real arithmetic, so rounding error only (measured about 1e-12 at most).
 REL = 1e-9
 #: The joints-alone exact IRI with the moving average: a 512-point rectangle rule on a
-#: waveform with kinks (measured 1.2e-5 for the alternating pattern).
-REL_EXACT_MA = 5e-5
+#: waveform with kinks (measured 3.5e-6 to 4.6e-5, the latter for a 12 m period).
+REL_EXACT_MA = 1e-4
 
 #: The record keys the workbook reproduces to REL.
 KEYS = ("sigma_j_m_per_s3", "psi", "iri_gaussian_m_per_km")
@@ -102,7 +102,8 @@ def recalculate(paths: list[Path], workdir: Path) -> dict[Path, openpyxl.Workboo
     subprocess.run([exe, "--headless", "--norestore", f"-env:UserInstallation={profile.as_uri()}",
                     "--convert-to", "xlsx:Calc MS Excel 2007 XML", "--outdir", str(out),
                     *map(str, paths)], check=True, capture_output=True, timeout=900)
-    return {p: openpyxl.load_workbook(out / p.name, data_only=True) for p in paths}
+    return {p: openpyxl.load_workbook(out / p.name, data_only=True, read_only=True)
+            for p in paths}
 
 
 def value(wb: openpyxl.Workbook, ref: str):
@@ -136,7 +137,9 @@ def recalculated(tmp_path_factory):
     files["truncated"] = work / "truncated.xlsx"
     write_joint_workbook(files["truncated"], JointGeometry(4.5, 0.01, 0.003), n_rows=500)
     books = recalculate(list(files.values()), work)
-    return {name: books[path] for name, path in files.items()}, files
+    yield {name: books[path] for name, path in files.items()}, files
+    for book in books.values():
+        book.close()  # read-only workbooks hold their file open
 
 
 #: The input cells changed in the file: every block of the inputs moves.
@@ -234,10 +237,12 @@ def test_truncated_sheet_says_so(recalculated):
 def test_written_file_holds_no_values(recalculated):
     """openpyxl stores no cached results, so every number above is LibreOffice's."""
     _, files = recalculated
-    raw = openpyxl.load_workbook(files["staircase-default"], data_only=True)
+    raw = openpyxl.load_workbook(files["staircase-default"], data_only=True, read_only=True)
     assert all(value(raw, ref) is None for ref in RESULTS.values())
-    formulas = openpyxl.load_workbook(files["staircase-default"])
+    formulas = openpyxl.load_workbook(files["staircase-default"], read_only=True)
     assert all(str(value(formulas, ref)).startswith("=") for ref in RESULTS.values())
+    raw.close()
+    formulas.close()
 
 
 def test_inputs_have_units_and_validation():

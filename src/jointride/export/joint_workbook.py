@@ -32,10 +32,10 @@ Agreement with the CLI (``jointride joint``): the harmonics are those of
 :func:`jointride.model.joints.evaluate_profile` (n = 1..ceil(P f_max), f_max = 200
 cycles/m), so sigma_J, PSI and IRI (Eq. 12) agree to rounding error (about 1e-13
 relative) while the sheet holds enough rows (``n_rows``; a status cell says when
-it does not).  The base-road IRI agrees to about 1e-11 (its folded-normal mean is
+it does not).  The base-road IRI agrees to about 1e-13 (its folded-normal mean is
 smooth, so 512 points suffice); the joints-alone exact IRI with the moving average
 (``iri_exact_ma``) is a rectangle rule on 512 points of a waveform with kinks and
-agrees to about 2e-5 relative only.  ``tests/export/test_joint_workbook.py``
+agrees to 4e-6 to 5e-5 relative only (periods of 4.5 to 12 m).  ``tests/export/test_joint_workbook.py``
 recalculates the workbook in LibreOffice and checks these figures.
 
 Examples
@@ -248,7 +248,7 @@ def _result_rows() -> list[tuple[str, str, str, str, str]]:
          "Eq. 12 as printed: (1/v) sqrt(sum Ms^2 w^6 A^2 (kt^2+w^2ct^2)/ThetaTheta* / pi)."),
         ("IRI_exact_MA", "IRI, exact periodic with 250 mm average (joints)",
          f"=1000*ABS(Scale)*AVERAGE({fn}!$D$2:$D${WAVE_POINTS + 1})", "m/km",
-         "Eq. 11 on the Waveform sheet; a 512-point rule, within about 2e-5 of the CLI."),
+         "Eq. 11 on the Waveform sheet; a 512-point rule, within about 5e-5 of the CLI."),
         ("IRI_base", "IRI of the base road", "=1000*SQRT(2/PI())*Sigma_rate", "m/km",
          "sqrt(2/pi) x RMS suspension rate (Gaussian road, the reasoning of Eq. 12)."),
         ("Sigma_rate", "RMS suspension rate of the base road", "=SQRT(Base_Gd0*RateInt1)", "m/m",
