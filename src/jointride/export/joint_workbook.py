@@ -441,19 +441,30 @@ def joint_workbook(
     return wb
 
 
+def _landscape(ws: Any, area: str, tall: int = 0) -> None:
+    """Print ``area`` of ``ws`` landscape, one page wide (``tall`` pages high, 0: any)."""
+    ws.page_setup.orientation = "landscape"
+    ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = 1, tall
+    ws.sheet_properties.pageSetUpPr.fitToPage = True
+    ws.print_area = area
+
+
 def _name(wb: Any, name: str, ref: str) -> None:
     from openpyxl.workbook.defined_name import DefinedName
 
     wb.defined_names[name] = DefinedName(name, attr_text=ref)
 
 
-def _head(ws: Any, row: int, labels: list[str], widths: Sequence[float] | None = None) -> None:
-    from openpyxl.styles import Font, PatternFill
+def _head(ws: Any, row: int, labels: list[str], widths: Sequence[float] | None = None,
+          wrap: bool = False) -> None:
+    from openpyxl.styles import Alignment, Font, PatternFill
 
     for col, text in enumerate(labels, start=1):
         cell = ws.cell(row=row, column=col, value=text)
         cell.font = Font(bold=True)
         cell.fill = PatternFill("solid", fgColor=_HEAD_FILL)
+        if wrap:
+            cell.alignment = Alignment(wrap_text=True, vertical="top")
     if widths:
         from openpyxl.utils import get_column_letter
 
@@ -548,11 +559,7 @@ def _write_model(wb: Any, ws: Any, values: dict[str, Any], rows: int, rate_rows:
         ws.cell(row=row, column=4, value=note)
         _name(wb, name, f"'{_MODEL}'!$B${row}")
     assert len(_result_rows()) == _N_RESULTS
-    # printed (and exported to PDF) as one landscape page wide
-    ws.page_setup.orientation = "landscape"
-    ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = 1, 0
-    ws.sheet_properties.pageSetUpPr.fitToPage = True
-    ws.print_area = f"A1:G{_FIRST_PIECE + 15}"
+    _landscape(ws, f"A1:G{_FIRST_PIECE + 15}")  # printed one page wide
 
 
 def _status_formula() -> str:
@@ -642,6 +649,7 @@ def _write_harmonics(wb: Any, ws: Any, rows: int, rate_rows: int) -> None:
     _name(wb, "RateRe", f"'{_HARM}'!$AA${first}:$AA${first + rate_rows - 1}")
     _name(wb, "RateIm", f"'{_HARM}'!$AB${first}:$AB${first + rate_rows - 1}")
     ws.freeze_panes = "B3"
+    _landscape(ws, "A1:AB42")  # printing 4000 rows is 700 pages: the first 40 harmonics
 
 
 def _write_waveform(ws: Any, rate_rows: int) -> None:
@@ -662,6 +670,7 @@ def _write_waveform(ws: Any, rate_rows: int) -> None:
         ws.cell(row=r, column=5,
                 value=f"=IF(Sigma_rate>0,Sigma_rate*SQRT(2/PI())*EXP(-({mu}^2)/(2*Sigma_rate^2))"
                 f"+{mu}*(2*NORMSDIST({mu}/Sigma_rate)-1),ABS({mu}))")
+    _landscape(ws, "A1:E42")  # the first 40 of the 512 points
 
 
 def _write_base(wb: Any, ws: Any) -> None:
@@ -705,6 +714,7 @@ def _write_base(wb: Any, ws: Any) -> None:
     _name(wb, "RateInt1", f"'{_BASE}'!$O$2")
     _name(wb, "JerkInt1", f"'{_BASE}'!$O$3")
     ws.freeze_panes = "A2"
+    _landscape(ws, "A1:O42")  # the first 40 of the 4001 grid points
 
 
 def _write_sweep(ws: Any) -> None:
@@ -716,7 +726,8 @@ def _write_sweep(ws: Any) -> None:
     _head(ws, 2, ["Fault [mm]", "sigma_J joints [m/s^3]", "PSI joints [0-5]",
                   "IRI Eq. 12 joints [m/km]", "sigma_J on base road [m/s^3]",
                   "PSI on base road [0-5]", "PSI reduction [0-5]",
-                  "IRI on base road [m/km]", "IRI increase [m/km]"], [12] + [22] * 8)
+                  "IRI on base road [m/km]", "IRI increase [m/km]"], [12] + [16] * 8, wrap=True)
+    ws.row_dimensions[2].height = 30
     n = WAVE_POINTS
     rate = f"'{_WAVE}'!$C$2:$C${n + 1}"
     for i in range(SWEEP_ROWS):
@@ -739,20 +750,23 @@ def _write_sweep(ws: Any) -> None:
     last = 2 + SWEEP_ROWS
     x = Reference(ws, min_col=1, min_row=3, max_row=last)
     for title, cols, ylabel, anchor in (
-            ("IRI against fault", (4, 8), "IRI [m/km]", "K2"),
-            ("PSI against fault", (3, 6), "PSI [0-5]", "K20")):
+            ("IRI against fault", (4, 8), "IRI [m/km]", "A26"),
+            ("PSI against fault", (3, 6), "PSI [0-5]", "E26")):
         chart = ScatterChart()
         chart.title = title
         chart.style = 13
         chart.x_axis.title = "Fault [mm]"
         chart.y_axis.title = ylabel
-        chart.height, chart.width = 8.5, 16
+        chart.height, chart.width = 8.5, 15
+        chart.y_axis.number_format = "0.0"
+        chart.x_axis.number_format = "0"
         for col in cols:
             ref = Reference(ws, min_col=col, min_row=2, max_row=last)
             series = Series(ref, x, title_from_data=True)
             series.marker.symbol = "circle"
             chart.series.append(series)
         ws.add_chart(chart, anchor)
+    _landscape(ws, "A1:I52", tall=1)  # the table and both charts on one page
 
 
 def write_joint_workbook(path: str | os.PathLike[str], geometry: JointGeometry,
