@@ -35,8 +35,9 @@ relative) while the sheet holds enough rows (``n_rows``; a status cell says when
 it does not).  The base-road IRI agrees to about 1e-13 (its folded-normal mean is
 smooth, so 512 points suffice); the joints-alone exact IRI with the moving average
 (``iri_exact_ma``) is a rectangle rule on 512 points of a waveform with kinks and
-agrees to 4e-6 to 5e-5 relative only (periods of 4.5 to 12 m).  ``tests/export/test_joint_workbook.py``
-recalculates the workbook in LibreOffice and checks these figures.
+agrees to 4e-6 to 5e-5 relative only (periods of 4.5 to 12 m).
+``tests/export/test_joint_workbook.py`` recalculates the workbook in LibreOffice and
+checks these figures.
 
 Examples
 --------
