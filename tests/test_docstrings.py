@@ -14,7 +14,7 @@ MODULES = ["model.vehicle", "model.geometry", "model.tire", "model.spectra", "mo
            "profiles.psd", "profiles.straightedge", "profiles.profilograph",
            "profiles.compare", "profiles.grinding", "io.header", "io.units", "io.pro", "batch",
            "demo", "plotting.measured", "plotting.analyses", "plotting.runs", "plotting.joints",
-           "export.xlsx", "export.pdf", "plotting.reports", "web.api"]
+           "export.xlsx", "export.pdf", "export.joint_workbook", "plotting.reports", "web.api"]
 
 
 def public_members(name):
@@ -62,7 +62,8 @@ NUMPYDOC_MODULES = {"model.vehicle", "model.tire", "model.geometry", "model.base
                     "profiles.dropouts", "profiles.segments", "profiles.jerk", "profiles.reports",
                     "profiles.quality", "profiles.survey", "profiles.sections",
                     "profiles.synthetic", "profiles.psd", "profiles.straightedge",
-                    "profiles.profilograph", "profiles.compare", "profiles.grinding", "web.api"}
+                    "profiles.profilograph", "profiles.compare", "profiles.grinding", "web.api",
+                    "export.joint_workbook"}
 
 
 @pytest.mark.parametrize(
