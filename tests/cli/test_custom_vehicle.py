@@ -53,6 +53,9 @@ def test_sweep_and_max_fault_take_the_custom_vehicle(capsys):
     preset = run_json(capsys, "max-fault", "--target", "psi_reduction", "--limit", "0.5")
     custom = run_json(capsys, "max-fault", "--target", "psi_reduction", "--limit", "0.5",
                       *GOLDEN)
+    # the echoed inputs name the vehicle; everything else is the same
+    assert preset.pop("vehicle") == "golden-car"
+    assert custom.pop("vehicle") == "custom (k1 653/s^2, k2 63.3/s^2, c 6/s, mu 0.15, ct 0/s)"
     assert custom == preset
 
 
