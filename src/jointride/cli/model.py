@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 import click
+import numpy as np
 
 from ..checks import csv_frame
 from ..model import indices
@@ -37,7 +38,14 @@ from .options import (
     output_options,
     vehicle_options,
 )
-from .reports import exit_on_output_errors, pdf_single_file, report_options, write_sweep_reports
+from .reports import (
+    _write_reports,
+    _xlsx_path,
+    exit_on_output_errors,
+    pdf_single_file,
+    report_options,
+    write_sweep_reports,
+)
 
 
 @click.command("joint", short_help="One case: IRI three ways, jerk intensity and PSI.")
@@ -47,12 +55,32 @@ from .reports import exit_on_output_errors, pdf_single_file, report_options, wri
               help="Add the joints to a base road: an ISO 8608 class (A-H) or an IRI "
               "(e.g. 1.0m/km); reports the IRI increase and PSI reduction.")
 @click.option("--no-time-domain", is_flag=True, help="Skip the E1926 time-domain simulation.")
+@click.option("--xlsx", type=click.Path(dir_okay=False), default=None, metavar="FILE",
+              callback=_xlsx_path, help="Write the model as a live Excel workbook: input "
+              "cells and formulas (Eqs. 3-4, 9, 10, 12, base road, fault sweep).")
 @output_options
 def joint_command(as_json: bool, system: str, base_road: str | None, no_time_domain: bool,
-                  **kw: Any) -> None:
+                  xlsx: str | None = None, **kw: Any) -> None:
     """One case: IRI (Eq. 12, exact, E1926), sigma_J (Eq. 9) and PSI (Eq. 10)."""
     record = joint_record_of({"base_road": base_road, "no_time_domain": no_time_domain, **kw})
     emit(record.to_dict(), as_json, system)
+    if xlsx:
+        from ..export.joint_workbook import write_joint_workbook
+        from ..model.records import base_road_of, joint_geometry, joint_inputs_of
+
+        geo, vk = joint_inputs_of(dict(kw))
+        _, tire = joint_geometry(kw["slab_length"], kw["joint_width"], kw["fault"],
+                                 kw["pattern"], contact_length=kw.get("contact_length"),
+                                 tire_pressure=kw.get("tire_pressure"),
+                                 wheel_load=kw.get("wheel_load"),
+                                 tire_width=kw.get("tire_width"),
+                                 tire_radius=kw.get("tire_radius"))
+        tire_d = None if tire is None else {"tire_pressure": tire.tire_pressure,
+                                            "wheel_load": tire.wheel_load,
+                                            "tire_width": tire.tire_width}
+        base = None if base_road is None else base_road_of(base_road, "--base-road")
+        exit_on_output_errors(_write_reports(xlsx, lambda path: write_joint_workbook(
+            path, geo, base=base, tire=tire_d, **vk), None, None))
 
 
 def _output_path(suffix: str) -> Any:
@@ -71,6 +99,12 @@ def _output_path(suffix: str) -> Any:
         return value
 
     return check
+
+
+#: Why a sweep without ``--time-domain`` has no ``iri_e1926`` column (text; CSV and
+#: reports drop it too; ``--json`` keeps it as null for the web API's table).
+NO_TIME_DOMAIN = ("iri_e1926: not computed (the ASTM E1926 time-domain simulation per row "
+                  "takes --time-domain); iri_exact_ma is the same IRI in steady state")
 
 
 @click.command("sweep", short_help="Sweep one parameter: table, CSV and PNG with units.")
@@ -108,6 +142,8 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
                            "vehicle": vehicle, "speed": speed, **kw})
     vehicle, geo = rec.vehicle, rec.geometry  # the figure's title
     shown = rec.to_frame(system)
+    if not time_domain:  # not simulated: said once under the table, not a column of NaN
+        shown = shown.drop(columns=[c for c in shown.columns if c.startswith("iri_e1926")])
     if csv_path:
         from ..atomic import atomic_write
 
@@ -136,6 +172,8 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
     else:
         click.echo("Units in the column names (docs/nomenclature.md); PSI 0-5")
         click.echo(shown.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+        if not time_domain:
+            click.echo(NO_TIME_DOMAIN)
     exit_on_output_errors(report_errors)
 
 
@@ -162,7 +200,15 @@ def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, 
     """
     record = max_fault_record_of({"target": target, "limit_text": limit_text, "vehicle": vehicle,
                                   "speed": speed, "base_road": base_road, **kw})
-    emit(record.to_dict(), as_json, system)
+    from ..model.records import joint_inputs_of
+
+    geo, vk = joint_inputs_of({**kw, "vehicle": vehicle, "speed": speed})
+    car = vk["vehicle"]
+    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
+              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
+              "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": float(speed),
+              "base_road": base_road}  # the inputs echoed first, as ``joint`` prints them
+    emit({**inputs, **record.to_dict()}, as_json, system)
 
 
 @click.command("random-faults", short_help="Random faults: the RMS rule beside the exact answer.")
@@ -191,6 +237,17 @@ def random_faults_command(n_joints: int, mean: float, sd: float, seed: int,
     emit(record.to_dict(), as_json, system)
 
 
+#: Why a ``smooth`` result is not defined (NaN), by record key.
+SMOOTH_NAN_REASONS = {
+    "psi_smoothed_printed_eq18": "not defined: Eq. 18 as printed, sqrt(PSI_m^2 - PSI_o^2), "
+    "needs PSI_m >= PSI_o, and a road with its joints rates below the joints alone "
+    "(PSI_m = {psi_measured:.2f}, PSI_o = {psi_joints:.2f}); psi_smoothed is the consistent "
+    "form (docs/model.md)",
+    "iri_smoothed_folded_m_per_km": "not defined: the measured IRI is below the joints' exact "
+    "IRI, so no base road gives it (the folded-normal inverse has no solution)",
+}
+
+
 @click.command("smooth", short_help="What grinding or sealing the joints would give.")
 @click.option("--iri", "iri_m", type=IRI_MEASURED, required=True,
               help="Measured IRI of the road with its joints (e.g. 2.4m/km, 150in/mi).")
@@ -212,7 +269,18 @@ def smooth_command(iri_m: float, sigma_j_m: float | None, psi_m: float | None, v
     """What smoothing the joints would give (Eq. 17; Eq. 18 through sigma_J)."""
     record = smoothing_record(iri_m, sigma_j=sigma_j_m, psi=psi_m, vehicle=vehicle, speed=speed,
                               sigma_j0=sigma_j0, **kw)
-    emit(record.to_dict(), as_json, system)
+    out = record.to_dict()
+    res = record.result
+    s0 = indices.SIGMA_J0 if sigma_j0 is None else sigma_j0
+    values = {"psi_measured": res.psi_m, "psi_joints": float(indices.psi(res.sigma_j_o, s0))}
+    notes = [f"{key}: {why.format(**values)}" for key, why in SMOOTH_NAN_REASONS.items()
+             if not np.isfinite(out[key])]
+    if as_json:
+        emit({**out, "notes": "; ".join(notes)} if notes else out, as_json, system)
+        return
+    emit({k: v for k, v in out.items() if np.isfinite(v)}, as_json, system)
+    for line in notes:
+        click.echo(f"note: {line}")
 
 
 @click.command("calibrate", short_help="Fit the jerk threshold sigma_J0 to PSR = 5 exp(-0.26 IRI).")

@@ -127,6 +127,7 @@ class Quantity(_Checked):
                              f"{SI_UNITS[self.kind]}")
         return float(si)
 
+
 class QuantityList(click.ParamType):
     """click parameter type for comma-separated values with units, converted to SI.
 
@@ -140,6 +141,22 @@ class QuantityList(click.ParamType):
         self.max_items = max_items
 
     def convert(self, value: Any, param: Any, ctx: Any) -> tuple[float, ...]:
+        """The values in SI, each checked as :class:`Quantity` checks one.
+
+        Parameters
+        ----------
+        value : str or tuple
+            ``12ft,13ft,19ft,18ft`` (or the values already converted).
+        param : click.Parameter
+            The option (for the message).
+        ctx : click.Context
+            The command's context (for the message).
+
+        Returns
+        -------
+        tuple of float
+            The values, in SI. [SI]
+        """
         if isinstance(value, tuple):
             return value
         parts = [v.strip() for v in str(value).split(",")]

@@ -80,6 +80,18 @@ class Pattern:
         """Distance from the joint of ``phase`` to the joint ``n`` slabs further. [m]
 
         The joint of phase ``p`` is the start of slab ``spacings[p]``.
+
+        Parameters
+        ----------
+        phase : int
+            Phase of the first joint (which slab of the pattern starts there). [-]
+        n : int
+            Slabs spanned. [-]
+
+        Returns
+        -------
+        float
+            The distance. [m]
         """
         m = self.m
         full, rest = divmod(int(n), m)
@@ -89,7 +101,17 @@ class Pattern:
         return float(s)
 
     def rotated(self, phase: int) -> Pattern:
-        """The same pattern starting at slab ``phase``."""
+        """The same pattern starting at slab ``phase``.
+
+        Parameters
+        ----------
+        phase : int
+            The slab of this pattern that comes first. [-]
+
+        Returns
+        -------
+        Pattern
+        """
         k = int(phase) % self.m
         return Pattern(self.spacings[k:] + self.spacings[:k])
 
@@ -107,7 +129,19 @@ class Pattern:
 
 
 def as_pattern(value: Any, field_name: str = "pattern") -> Pattern:
-    """A :class:`Pattern` from a pattern, a number or a sequence of slab lengths [m]."""
+    """A :class:`Pattern` from a pattern, a number or a sequence of slab lengths.
+
+    Parameters
+    ----------
+    value : Pattern, float or sequence of float
+        Slab lengths in order, each at least 0.5 m. [m]
+    field_name : str
+        Name used in error messages.
+
+    Returns
+    -------
+    Pattern
+    """
     if isinstance(value, Pattern):
         return value
     try:
