@@ -333,9 +333,9 @@ def _find_joints(
                 accepted |= set(int(i) for i in rest[fit])
     pat: Pattern | None = None
     layout_doc: dict[str, Any] | None = None
-    # (uniform slabs that fit within 0.2 m need no pattern: none can fit them twice as tightly)
+    # (uniform slabs whose gaps fit, 80 % of them within 0.2 m, need no pattern search)
     if not assume_jointed and use_periodicity and (pattern is not None or not given) and (
-            pattern is not None or not jointed or tol > 0.2):
+            pattern is not None or not jointed or tol > 0.2 or frac < 0.8):
         hyp = _pattern_hypothesis(peaks, sig.score, dx, span, t_hi, pattern, tol_frac,
                                   (length, tol, frac, frac0, z) if jointed else None)
         if hyp is not None:
