@@ -1330,7 +1330,10 @@ def _resample(
     """
     # the last grid point may lie up to 1e-6 interval past the last station (printed
     # distances are rounded); it then takes that station's value
-    n_out = int(np.floor((dist[-1] - dist[0]) / spacing + 1e-6)) + 1
+    from ..budget import check_resample
+
+    # counted before anything is allocated: 1 um over 500 m would be 5e8 samples
+    n_out = check_resample(float(dist[-1] - dist[0]), spacing, values.shape[1])
     if n_out < 2:
         raise InputError(f"resample={spacing!r} m: longer than the stations' extent "
                          f"{dist[-1] - dist[0]:.6g} m")

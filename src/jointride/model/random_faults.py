@@ -169,6 +169,15 @@ def random_faults(
         Eq. 15 [m/km] and Eq. 16 [m/s^3] beside the exact sequence values.
     """
     h = np.asarray(faults, dtype=float)
+    if time_domain:  # counted before the sequence is sampled: 10,000 joints are 2e8 samples
+        from ..budget import MAX_SIMULATED_SAMPLES, check_count, steady_state_samples
+
+        period = h.size * (slab_length + joint_width)
+        n = steady_state_samples(period)
+        per_joint = n / max(1, h.size)
+        check_count("joints", f"{h.size}", n, MAX_SIMULATED_SAMPLES,
+                    f"samples in the time-domain simulation of {period / 1000:.4g} km",
+                    f"give at most {int(MAX_SIMULATED_SAMPLES // per_joint)} joints")
     seq = fault_sequence_profile(h, slab_length, joint_width, contact_length, pattern)
     # the exact side in O(M log M): sequence_indices (blocked spectrum, mean |rate| between
     # its zeros), the same numbers as evaluate_profile to ~1e-8 (tests/test_joints.py)

@@ -184,6 +184,9 @@ def resample(elevation: ArrayLike, spacing: float, new_spacing: float) -> NDArra
     if h == dx:
         return y.copy()
     length = (len(y) - 1) * dx
+    from ..budget import check_resample
+
+    check_resample(length, h, 1, field="new_spacing")  # before the grid is allocated
     n = int(math.floor(length / h + 1e-9)) + 1
     return np.interp(np.arange(n) * h, np.arange(len(y)) * dx, y)
 
