@@ -52,7 +52,11 @@ class ByteSize(click.ParamType):
 @click.option("--max-upload", type=ByteSize(), default="500MB", show_default=True,
               help="Largest profile upload accepted (with unit: 500MB, 2GB); larger ones "
               "are refused with HTTP 413.")
-def serve_command(host: str, port: int, max_upload: int) -> None:
+@click.option("--allow-host", "allow_hosts", multiple=True, metavar="NAME",
+              help="A further Host name the app answers to (repeatable) [default: the "
+              "--host address; 127.0.0.1 and localhost for a loopback one]. Other Host "
+              "headers get HTTP 421, which stops DNS-rebinding pages.")
+def serve_command(host: str, port: int, max_upload: int, allow_hosts: tuple[str, ...]) -> None:
     """Serve the joint calculator and the profile report at http://HOST:PORT/ (Ctrl-C stops).
 
     The pages use the JSON API documented at /docs; nothing is loaded from the internet.
@@ -61,10 +65,13 @@ def serve_command(host: str, port: int, max_upload: int) -> None:
         import uvicorn
 
         from ..web.api import create_app
+        from ..web.security import allowed_hosts
     except ImportError as exc:
         raise click.ClickException(f"jointride serve needs the web extra ({exc.name} is "
                                    "missing): pip install 'jointride[web]'") from None
     click.echo(f"jointride: serving http://{host}:{port}/ (joint calculator at /joint, "
                f"profile report at /profiles, API at /docs); Ctrl-C stops", err=True)
-    uvicorn.run(create_app(max_upload_bytes=max_upload), host=host, port=port,
-                log_level="warning")
+    app = create_app(max_upload_bytes=max_upload, hosts=allowed_hosts(host, port, allow_hosts))
+    # an idle connection (or one sending its headers byte by byte) is closed after 5 s idle
+    uvicorn.run(app, host=host, port=port, log_level="warning", timeout_keep_alive=5,
+                h11_max_incomplete_event_size=16 * 1024)

@@ -207,6 +207,9 @@ def parse_options(command: click.Command, args: list[str]) -> dict[str, Any]:
         raise OptionError(exc.format_message(), name or "") from None
     except click.ClickException as exc:
         raise OptionError(exc.format_message()) from None
+    except (click.exceptions.Exit, click.exceptions.Abort):  # --help, --version: no page here
+        raise OptionError("--help/--version: not options of the web API (the options are "
+                          "listed at /docs)", "help") from None
     return dict(ctx.params)
 
 
@@ -311,7 +314,12 @@ def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
     if len(parameter) != 1:
         raise OptionError("parameter: give one swept parameter, e.g. parameter=fault",
                           "parameter")
-    p = parse_options(sweep_command, parameter + option_args(sweep_command, rest))
+    # after the options and a "--": a value such as "--help" or "--time-domain" is the
+    # parameter's (refused by its choices), never an option
+    p = parse_options(sweep_command, [*option_args(sweep_command, rest), "--", *parameter])
+    from .security import check_sweep_budget
+
+    _run(check_sweep_budget, p["parameter"], p)  # the CPU budget, before anything runs
     table, _ = _run(sweep_table, **_without(p, "as_json", "system", "csv_path", "plot_path"))
     return sweep_document(table, p["system"])
 
@@ -593,15 +601,24 @@ async def receive_upload(request: Any, directory: str, limit: int) -> UploadForm
                       "on_part_end": on_part_end}
     from anyio import to_thread
 
-    parser = MultipartParser(copts[b"boundary"], callbacks)
+    from python_multipart.exceptions import FormParserError
+
+    if len(copts[b"boundary"]) > 70:  # RFC 2046 section 5.1.1: 1 to 70 characters
+        raise OptionError(f"multipart boundary of {len(copts[b'boundary'])} characters: "
+                          "expected at most 70 (RFC 2046)", "files", status=400)
     total = 0
     try:
+        parser = MultipartParser(copts[b"boundary"], callbacks)
         async for chunk in request.stream():
             total += len(chunk)
             if total > limit:
                 raise _too_large(limit)
             await to_thread.run_sync(parser.write, chunk)  # disk writes off the event loop
         parser.finalize()
+    except (FormParserError, ValueError) as exc:  # a malformed body: one line
+        why = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        raise OptionError(f"malformed multipart/form-data body ({why})", "files",
+                          status=400) from None
     finally:
         if state["file"] is not None:
             state["file"].close()
@@ -895,8 +912,10 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
 # --------------------------------------------------------------------------- the app
 
 
-#: Upload jobs an app holds at once (running and finished, until fetched or expired).
+#: Upload jobs an app processes at once (queued or running; finished ones do not count).
 MAX_JOBS = 16
+#: Finished jobs whose results are kept at once (the oldest go first beyond it).
+MAX_FINISHED_JOBS = 256
 #: Seconds a finished job's result is kept for its ``GET /api/jobs/{id}``. [s]
 JOB_TTL_S = 600.0
 
@@ -977,8 +996,8 @@ class JobStore:
     Parameters
     ----------
     max_jobs : int
-        Jobs held at once; a new one beyond it is refused (HTTP 503) unless an
-        expired one can go.
+        Jobs queued or running at once; a new one beyond it is refused (HTTP 503).
+        Finished jobs do not count (at most :data:`MAX_FINISHED_JOBS` are kept).
     ttl : float
         Seconds a finished job is kept. [s]
     clock : callable
@@ -993,7 +1012,7 @@ class JobStore:
     >>> store.new(1)
     Traceback (most recent call last):
     ...
-    jointride.web.api.OptionError: too many uploads in progress (1 at most); try again ...
+    jointride.web.api.OptionError: too many uploads being processed (1, 1 at most); try ...
     """
 
     def __init__(self, max_jobs: int = MAX_JOBS, ttl: float = JOB_TTL_S,
@@ -1029,15 +1048,21 @@ class JobStore:
         Raises
         ------
         OptionError
-            HTTP 503 when :attr:`max_jobs` jobs are held.
+            HTTP 503 when :attr:`max_jobs` jobs are queued or running.
         """
         import secrets
 
         with self._lock:
             self._expire()
-            if len(self._jobs) >= self.max_jobs:
-                raise OptionError(f"too many uploads in progress ({self.max_jobs} at most); "
-                                  "try again in a minute", "files", status=503)
+            running = sum(1 for j in self._jobs.values() if j.finished is None)
+            if running >= self.max_jobs:
+                raise OptionError(f"too many uploads being processed ({running}, "
+                                  f"{self.max_jobs} at most); try again when one has "
+                                  "finished", "files", status=503)
+            finished = sorted((j.finished, k) for k, j in self._jobs.items()
+                              if j.finished is not None)
+            for _, key in finished[: max(0, len(finished) - MAX_FINISHED_JOBS + 1)]:
+                del self._jobs[key]  # the oldest results go first, not the new upload
             job = Job(secrets.token_urlsafe(16), files_total)
             self._jobs[job.id] = job
             return job
@@ -1116,7 +1141,8 @@ def _plotly_js() -> str:
     return path
 
 
-def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None = None) -> Any:
+def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None = None,
+               hosts: list[str] | None = None) -> Any:
     """The FastAPI application: the two pages, their static files and the JSON API.
 
     Parameters
@@ -1125,6 +1151,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         Largest upload accepted; larger ones get HTTP 413. [bytes]
     temp_root : str, optional
         Parent of the per-request temporary directories [default: the system's].
+    hosts : list of str, optional
+        ``Host`` names answered (:func:`jointride.web.security.allowed_hosts`; ``["*"]``:
+        any) [default: the loopback names, and ``testserver`` of the test client].
 
     Returns
     -------
@@ -1156,7 +1185,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     # speed. One pair per event loop (a limiter belongs to its loop).
     cores = max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                 else (os.cpu_count() or 1))
-    slots = {"model": cores, "profiles": max(1, cores - 1)}
+    # sweeps (up to a second each, jointride.budget) queue on their own slots, so the
+    # quick cases keep every core
+    slots = {"model": cores, "profiles": max(1, cores - 1), "sweep": max(1, cores - 1)}
     limiters: dict[tuple[str, int], Any] = {}
 
     async def run_in_threadpool(func: Any, *args: Any, kind: str = "model") -> Any:
@@ -1176,6 +1207,10 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
                   description="Values take units as on the command line (`fault=3mm`, "
                   "`speed=50mph`); an invalid value gets HTTP 422 with the command line's "
                   "message in `detail` and the option in `field`.")
+    from .security import GuardMiddleware, allowed_hosts
+
+    app.add_middleware(GuardMiddleware, hosts=hosts if hosts is not None else [
+        *allowed_hosts("127.0.0.1"), "testserver"])
     static = _static_dir()
     plotly_path = _plotly_js()
     error_doc = {"description": "Invalid value: `detail` is the command line's one-line "
@@ -1214,7 +1249,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     async def api_sweep(request: Request) -> Any:
         """The document of `jointride sweep PARAMETER --json`: one row per value (the
         paper's Figures 3 and 4 for `parameter=fault`)."""
-        return await run_in_threadpool(sweep_document_of, items(request))
+        return await run_in_threadpool(sweep_document_of, items(request), kind="sweep")
 
     @app.get("/api/joint/shape", openapi_extra=joint_params(), responses={422: error_doc},
              tags=["joint model"])

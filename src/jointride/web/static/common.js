@@ -77,14 +77,20 @@ JR.download = function (name, text, type) {
   setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 0);
 };
 
-JR.card = function (name, value, unit, cls) {
-  return `<div class="card" data-key="${name}"><div class="name">${name}</div>` +
-    `<div class="value ${cls || ""}">${JR.fmt(value)}</div><div class="unit">${unit || ""}</div></div>`;
+// The one escaping helper: every text the server did not write itself (channel names, file
+// names, messages quoting a file) goes through it before it reaches innerHTML.
+JR.esc = function (s) {
+  return String(s).replace(/[&<>"'`]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;", "`": "&#96;" }[c]));
 };
 
-JR.esc = function (s) {
-  return String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
+JR.card = function (name, value, unit, cls) {
+  const n = JR.esc(name);
+  return `<div class="card" data-key="${n}"><div class="name">${n}</div>` +
+    `<div class="value ${JR.esc(cls || "")}">${JR.esc(JR.fmt(value))}</div><div class="unit">${JR.esc(unit || "")}</div></div>`;
 };
+
+// Forms are read by script, never submitted (an inline onsubmit would break the CSP).
+document.addEventListener("submit", (e) => e.preventDefault());
 
 JR.layout = function (title, x, y, extra) {
   return Object.assign({ title: { text: title, font: { size: 13 } }, margin: { l: 60, r: 60, t: 36, b: 44 },

@@ -57,7 +57,7 @@
     for (const [key, name] of rows) {
       const [v, u] = JR.pick(doc, key);
       if (v === null && !(key in doc)) continue;
-      html += JR.card(name, v, u).replace(`data-key="${name}"`, `data-key="${key}"`);
+      html += JR.card(name, v, u).replace(`data-key="${JR.esc(name)}"`, `data-key="${key}"`);
     }
     const [it, iu] = JR.pick(doc, "iri_total");
     const [ie, eu] = JR.pick(doc, "iri_exact");
