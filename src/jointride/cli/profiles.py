@@ -882,8 +882,6 @@ class IriJob:
         )
         if not rep.source:
             rep.source = path
-        if isinstance(profile.metadata.get("resampled"), dict):
-            rep.notes.append(_resample_note(profile.metadata["resampled"]))
         out.n_samples = int(profile.elevation.shape[0]) * len(names)
         if self.text == "full":
             out.text = _iri_text(path, rep, self.units)
@@ -1310,6 +1308,7 @@ class FaultsJob:
         if self.tables:
             frame = pd.concat(frames, ignore_index=True)
             frame["warnings"] = warnings_column(qual.warnings)
+            frame["notes"] = warnings_column(qual.notes)
             out.tables["joints"] = to_us(frame) if self.units == "us" else frame
             if sec is not None:
                 sec_frame = sec.to_frame()

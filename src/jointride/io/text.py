@@ -1110,6 +1110,8 @@ def read_text(
         if "\r" in first_data:
             raise FormatError(src, line_no, _LONE_CR)
         sep = delimiter if delimiter is not None else _sniff(first_data)
+        metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
+                                 "inferred": delimiter is None}
         from ._fastparse import count_fields
 
         nfields = count_fields(first_data.encode("utf-8", errors="replace"), sep)
@@ -1135,6 +1137,8 @@ def read_text(
         _no_duplicates(src, line_no, "column names", col_names)
         side = _read_sidecar(src, col_names, written, metadata)
         stated = _written_fields(src, written_line if side is None else None, written)
+        if written:  # a file write_csv wrote: its delimiter is its own, not a guess
+            metadata["delimiter"]["inferred"] = False
         values = read_block(src, handle, data_offset, data_line, ncols, sep,
                             require_line_end=True, expected_rows=stated.get("n_samples"))
     if "n_samples" in stated and values.shape[0] != stated["n_samples"]:
@@ -1386,7 +1390,8 @@ def sidecar_path(path: str | os.PathLike) -> str:
 
 #: Metadata keys that describe how a file was read; from a sidecar they describe an earlier
 #: read, and are kept under ``<key>_before``.
-_READ_KEYS = ("resampled", "distance_column_inferred", "sidecar_ignored")
+_READ_KEYS = ("resampled", "distance_column_inferred", "sidecar_ignored", "delimiter",
+              "decimal_comma", "compression")
 
 
 def _read_sidecar(

@@ -223,6 +223,7 @@ class QualityWarning:
 
 
 def warnings_column(warnings: list[QualityWarning]) -> str:
+    # also the notes column: the codes of :func:`reading_notes`
     """The warnings of one file as one CSV cell: ``code[channel]; ...`` (empty if none).
 
     Parameters
@@ -833,6 +834,153 @@ def compare_header_iri(
     return records, warns
 
 
+# --------------------------------------------------------------------------- what the reader assumed
+
+#: Sample intervals road profilers use, in metres: 5, 10, 12.5, 20, 25, 50, 100, 125, 150,
+#: 250 mm and 1/2, 1, 2, 3, 6 in and 1 ft (ASTM E950 classes, ProVAL and LTPP files). [m]
+COMMON_INTERVALS_M = (0.005, 0.01, 0.0125, 0.02, 0.025, 0.05, 0.1, 0.125, 0.15, 0.25,
+                      0.0127, 0.0254, 0.0508, 0.0762, 0.1524, 0.3048)
+#: Relative tolerance of a match with :data:`COMMON_INTERVALS_M` (printed stations are
+#: rounded). [-]
+INTERVAL_MATCH_TOL = 2e-3
+
+
+def _common_interval(dx: float) -> float | None:
+    for c in COMMON_INTERVALS_M:
+        if abs(dx - c) <= INTERVAL_MATCH_TOL * c:
+            return c
+    return None
+
+
+def reading_notes(profile: Any) -> list[QualityWarning]:
+    """What the reader assumed about a file, as structured notes for the records.
+
+    Read from ``Profile.metadata`` as the readers write it: a unit assumed for
+    the distances or elevations (``units_assumed``), a distance column inferred, a
+    delimiter found in the first data row, a decimal comma, a resampling onto a
+    grid, a gzip-compressed file. Each is a :class:`QualityWarning` (``code``,
+    ``message`` for people, ``details`` with the value assumed and the option that
+    changes it), so the ``--json`` records (``notes``, ``assumptions``), the
+    CSV/Parquet tables (``notes`` column), the workbook, the PDF and the web page
+    carry it, not only the command line's stderr.
+
+    Parameters
+    ----------
+    profile : Profile
+        As read.
+
+    Returns
+    -------
+    list of QualityWarning
+        Codes ``unit_assumed``, ``distance_column_inferred``, ``delimiter_inferred``,
+        ``decimal_comma``, ``resampled``, ``decompressed``; empty when the file stated
+        everything.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from jointride.profile import Profile
+    >>> p = Profile(np.zeros(3), 0.25, ["left"], metadata={"units_assumed": ["elevation"]})
+    >>> [(n.code, n.details["field"]) for n in reading_notes(p)]
+    [('unit_assumed', 'elevation_unit')]
+    """
+    meta = getattr(profile, "metadata", {}) or {}
+    src = str(getattr(profile, "source", "") or "the file")
+    notes: list[QualityWarning] = []
+    for kind in meta.get("units_assumed") or []:
+        if kind not in ("elevation", "distance"):
+            continue
+        option = f"--{kind}-unit"
+        notes.append(QualityWarning(
+            "unit_assumed", f"{kind} unit not given in {src} or its column names: assumed m "
+            f"(give {option} if it is another)", None,
+            details={"field": f"{kind}_unit", "value": "m", "option": option}))
+    inferred = meta.get("distance_column_inferred")
+    if inferred:
+        notes.append(QualityWarning(
+            "distance_column_inferred", f"distance column {inferred} (give --distance-column "
+            "or --spacing if it is not)", None,
+            details={"field": "distance_column", "value": str(inferred).split(" ")[0],
+                     "option": "--distance-column"}))
+    delim = meta.get("delimiter")
+    if isinstance(delim, dict) and delim.get("inferred"):
+        shown = {None: "whitespace", "\t": "tab"}.get(delim.get("value"), delim.get("value"))
+        notes.append(QualityWarning(
+            "delimiter_inferred", f"fields separated by {shown!r}, as found in the first data "
+            "row (give --delimiter if it is another)", None,
+            details={"field": "delimiter", "value": shown, "option": "--delimiter"}))
+    if meta.get("decimal_comma"):
+        notes.append(QualityWarning(
+            "decimal_comma", f"decimal commas: {meta['decimal_comma']}", None,
+            details={"field": "decimal", "value": ","}))
+    res = meta.get("resampled")
+    if isinstance(res, dict) and "n_stations" in res:
+        notes.append(QualityWarning(
+            "resampled", f"resampled from {res['n_stations']} irregular stations (mean interval "
+            f"{res['mean_station_interval_m']:.4g} m, largest "
+            f"{res['max_station_interval_m']:.4g} m) to {res['n_samples']} samples at "
+            f"{res['spacing_m']:.4g} m by {res['method']}", None,
+            details={"field": "resample", "value_m": float(res["spacing_m"]),
+                     "option": "--resample"}))
+    if meta.get("compression"):
+        notes.append(QualityWarning(
+            "decompressed", f"read through {meta['compression']} decompression", None,
+            details={"field": "compression", "value": str(meta["compression"])}))
+    return notes
+
+
+def check_assumed_units(profile: Any) -> list[QualityWarning]:
+    """Warn when a unit was assumed and the values look like another one, with the fix.
+
+    Distances read as m (no unit given) whose interval is no usual interval in
+    metres, but is one in feet or inches (:data:`COMMON_INTERVALS_M`): stations
+    0.082 "m" apart are 0.082 ft = 25 mm, and reading them as metres lengthens the
+    road 3.28 times and lowers IRI by about half. When the elevations were assumed
+    m too, the warning says they are likely in the same unit (IRI is proportional
+    to the elevation scale: ft read as m is 3.28 x).
+
+    Parameters
+    ----------
+    profile : Profile
+        As read (``metadata["units_assumed"]``, spacing [m]).
+
+    Returns
+    -------
+    list of QualityWarning
+        ``"distance_unit_suspect"`` with ``suggested_distance_unit`` and
+        ``spacing_if_suggested_m``; empty otherwise.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from jointride.profile import Profile
+    >>> p = Profile(np.zeros(9), 0.0820210, ["z"], metadata={"units_assumed": ["distance"]})
+    >>> check_assumed_units(p)[0].details["suggested_distance_unit"]
+    'ft'
+    """
+    meta = getattr(profile, "metadata", {}) or {}
+    assumed = meta.get("units_assumed") or []
+    if "distance" not in assumed:
+        return []
+    dx = float(profile.spacing)
+    if _common_interval(dx) is not None:
+        return []
+    for unit in ("ft", "in", "mm", "cm"):
+        alt = dx * LENGTH_UNITS[unit]
+        hit = _common_interval(alt)
+        if hit is None:
+            continue
+        both = "elevation" in assumed
+        msg = (f"distance unit assumed m, but the interval {dx:.6g} m is no usual one; in "
+               f"{unit} it would be {_fmt_length(alt)}: read with --distance-unit {unit}"
+               + (f" (and --elevation-unit {unit} if the elevations are in {unit} too: "
+                  f"IRI scales with them)" if both else ""))
+        return [QualityWarning("distance_unit_suspect", msg, None, details={
+            "spacing_m": dx, "distance_unit_read": "m", "suggested_distance_unit": unit,
+            "spacing_if_suggested_m": alt, "elevation_unit_assumed": both})]
+    return []
+
+
 # --------------------------------------------------------------------------- whole profile
 
 
@@ -845,13 +993,19 @@ class QualityReport:
     warnings : list of QualityWarning
     header_iri : list of dict
         Header IRI fields beside the computed IRI (:func:`compare_header_iri`).
+    notes : list of QualityWarning
+        What the reader assumed (:func:`reading_notes`).
     """
 
     warnings: list[QualityWarning] = field(default_factory=list)
     header_iri: list[dict[str, Any]] = field(default_factory=list)
+    notes: list[QualityWarning] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        """``{"warnings": [...], "header_iri": [...]}``, JSON-ready.
+        """``{"warnings": [...], "header_iri": [...], "notes": [...], "assumptions": [...]}``.
+
+        ``notes`` are the messages of :attr:`notes`, ``assumptions`` their structured
+        form (``code``, ``message``, ``field``, ``value``, ``option``).
 
         Returns
         -------
@@ -859,7 +1013,9 @@ class QualityReport:
             JSON-ready dictionary; every number's unit is in its key.
         """
         return {"warnings": [w.to_dict() for w in self.warnings],
-                "header_iri": list(self.header_iri)}
+                "header_iri": list(self.header_iri),
+                "notes": [n.message for n in self.notes],
+                "assumptions": [n.to_dict() for n in self.notes]}
 
 
 def quality_report(
@@ -887,8 +1043,11 @@ def quality_report(
     names = list(profile.channels) if channels is None else list(channels)
     dx = float(profile.spacing)
     start = float(getattr(profile, "start", 0.0))
-    rep = QualityReport()
-    rep.warnings.extend(check_spacing(dx, _unit_of(profile, "", "distance")))
+    rep = QualityReport(notes=reading_notes(profile))
+    suspect = check_assumed_units(profile)
+    rep.warnings.extend(suspect)
+    if not suspect:  # the unit warning already says what the interval would be
+        rep.warnings.extend(check_spacing(dx, _unit_of(profile, "", "distance")))
     computed: dict[str, float] = {}
     for name in names:
         y = np.asarray(profile.channel(name), dtype=float)
@@ -931,9 +1090,11 @@ __all__ = [
     "check_coverage",
     "check_elevations",
     "check_iri",
+    "check_assumed_units",
     "check_spacing",
     "compare_header_iri",
     "find_spikes",
     "quality_report",
+    "reading_notes",
     "warnings_column",
 ]

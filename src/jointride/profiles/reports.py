@@ -127,6 +127,10 @@ class RoughnessReport:
     header_iri : list of dict
         Header IRI fields beside the computed IRI
         (:func:`jointride.profiles.quality.compare_header_iri`).
+    assumptions : list of jointride.profiles.quality.QualityWarning
+        What the reader assumed (a unit, the delimiter, a resampling;
+        :func:`jointride.profiles.quality.reading_notes`) and the wheel paths taken by
+        position; their messages lead :attr:`notes`.
     """
 
     source: str
@@ -145,6 +149,7 @@ class RoughnessReport:
     start: float = 0.0
     warnings: list[Any] = field(default_factory=list)
     header_iri: list[dict[str, Any]] = field(default_factory=list)
+    assumptions: list[Any] = field(default_factory=list)
 
     def to_dict(self, units: str = "si", include_continuous: bool = False) -> dict[str, Any]:
         """JSON-ready dictionary; every number's key carries its unit.
@@ -184,6 +189,7 @@ class RoughnessReport:
             "notes": list(self.notes),
             "warnings": [w.to_dict() for w in self.warnings],
             "header_iri": [dict(h) for h in self.header_iri],
+            "assumptions": [a.to_dict() for a in self.assumptions],
         }
         if include_continuous:
             out["continuous"] = {k: v.to_dict() for k, v in self.continuous.items()}
@@ -208,7 +214,8 @@ class RoughnessReport:
         """The segments table with the source file as a column, and the file's warnings.
 
         ``warnings`` holds ``code[channel]; ...`` of the whole file on every row
-        (empty when there are none); the full entries are in :meth:`to_dict`.
+        (empty when there are none), ``notes`` the codes of what the reader assumed
+        (``unit_assumed; delimiter_inferred``); the full entries are in :meth:`to_dict`.
 
         Returns
         -------
@@ -220,6 +227,7 @@ class RoughnessReport:
         frame = self.segments_frame()
         frame.insert(0, "source", self.source)
         frame["warnings"] = warnings_column(self.warnings)
+        frame["notes"] = warnings_column(self.assumptions)
         return frame
 
 
@@ -306,6 +314,7 @@ def roughness_report(
         name: np.asarray(profile.channel(name), dtype=float) for name in names
     }
     notes: list[str] = []
+    wp_note: Any = None
     per: dict[str, ChannelIRI] = {}
     segs: dict[str, SegmentIRI] = {}
     cont: dict[str, ContinuousIRI] = {}
@@ -353,10 +362,13 @@ def roughness_report(
         lname, rname, rule = wp
         wp_dict = {"left": lname, "right": rname, "rule": rule}
         if rule == "first-two":
-            notes.append(
-                f"wheel paths not recognised by name; using the first two channels "
-                f"({lname!r} as left, {rname!r} as right)"
-            )
+            from .quality import QualityWarning
+
+            wp_note = QualityWarning(
+                "wheel_paths_by_position", f"wheel paths not recognised by name; using the "
+                f"first two channels ({lname!r} as left, {rname!r} as right)", None,
+                details={"field": "wheel_paths", "value": [lname, rname]})
+            notes.append(wp_note.message)
         mri = 0.5 * (per[lname].iri + per[rname].iri)
         segs["MRI"] = _mri_segments(segs[lname], segs[rname])
         yl, _ = fill_dropouts(data[lname], fill)
@@ -391,6 +403,12 @@ def roughness_report(
         from .quality import quality_report
 
         qual = quality_report(profile, iri=per, channels=names)
+    from .quality import reading_notes
+
+    assumed = (reading_notes(profile) if qual is None else qual.notes) + (
+        [wp_note] if wp_note is not None else [])
+    # what the reader assumed comes first among the notes
+    notes = [a.message for a in assumed if a is not wp_note] + notes
     return RoughnessReport(
         source=str(getattr(profile, "source", "")),
         spacing=dx,
@@ -408,4 +426,5 @@ def roughness_report(
         start=start,
         warnings=[] if qual is None else qual.warnings,
         header_iri=[] if qual is None else qual.header_iri,
+        assumptions=assumed,
     )
