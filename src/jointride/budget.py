@@ -29,6 +29,9 @@ MAX_SIMULATED_SAMPLES = 40_000_000
 #: Samples all the time-domain simulations of one web request may run: 2e7, about 1 s of
 #: one core, so that one request cannot hold a worker for minutes. [-]
 WEB_MAX_SIMULATED_SAMPLES = 20_000_000
+#: Bytes a gzip-compressed profile may hold once decompressed: 1 GiB, the size of the
+#: largest text profiles (a gzip bomb of 1 MB would otherwise fill a disk). [byte]
+MAX_DECOMPRESSED_BYTES = 1 << 30
 
 
 def check_count(field: str, shown: str, count: int, limit: int, what: str,
@@ -182,5 +185,5 @@ def steady_state_samples(period: float, spacing: float | None = None) -> int:
     return n_periods * n_per + max(1, round(0.25 / (period / n_per)))
 
 
-__all__ = ["MAX_SIMULATED_SAMPLES", "MAX_VALUES", "WEB_MAX_SIMULATED_SAMPLES", "check_count",
+__all__ = ["MAX_DECOMPRESSED_BYTES", "MAX_SIMULATED_SAMPLES", "MAX_VALUES", "WEB_MAX_SIMULATED_SAMPLES", "check_count",
            "check_resample", "grid_samples", "steady_state_samples"]

@@ -31,6 +31,7 @@ __all__ = [
     "detect_format",
     "header_iri",
     "is_erd",
+    "is_gzip",
     "is_pro",
     "length_factor",
     "read_erd",
@@ -130,12 +131,26 @@ def detect_format(path: str | os.PathLike, delimiter: str | None = None) -> str:
         (binary data, free text, a table whose first data row is not numeric).
     """
     src = str(path)
+    from .text import HEADER_LINE_LIMIT
+
     with open(path, "rb") as handle:
         head = handle.read(_SNIFF_BYTES)
+        # a first line or comment longer than the sniff: read on (up to the header-line
+        # limit) until two whole non-comment lines are in, so a long comment is not "no data"
+        while len(head) < HEADER_LINE_LIMIT and _needs_more(head):
+            more = handle.read(len(head))
+            if not more:
+                break
+            head += more
+        cut = bool(handle.read(1))
+    encoding = _wide_encoding(head)
+    if encoding:
+        raise FormatError(src, 1, f"{encoding} text: not read; save the file as UTF-8 or "
+                          "plain ASCII text (in Excel: Save As, CSV UTF-8)")
     if head.startswith(b"\xef\xbb\xbf"):
         head = head[3:]
     lines = head.decode("latin-1").splitlines()
-    if len(head) == _SNIFF_BYTES and lines:
+    if cut and lines:
         lines = lines[:-1]  # the last line may be cut
     first = lines[0] if lines else ""
 
@@ -169,7 +184,110 @@ def detect_format(path: str | os.PathLike, delimiter: str | None = None) -> str:
     data = _row_tokens(rows[1][1], sep)
     if _same_width(data, toks) and all(_is_number(t) for t in data):
         return "text"
+    from .text import decimal_comma
+
+    if delimiter is None and decimal_comma(path) is not None:  # 0;-2,668;-2,708
+        return "text"
     raise unknown(f"line {rows[1][0] + 1} is {rows[1][1][:40]!r}, not {len(toks)} numbers")
+
+
+def _needs_more(head: bytes) -> bool:
+    """Whether fewer than two whole data (non-comment, non-blank) lines are in ``head``."""
+    whole = head.split(b"\n")[:-1]
+    rows = [s for s in whole if s.strip() and not s.lstrip().startswith(b"#")]
+    return len(rows) < 2
+
+
+def _wide_encoding(head: bytes) -> str:
+    """``"UTF-16"``/``"UTF-32"`` (with its byte order) if the bytes look like it, else ``""``.
+
+    By the byte-order mark, or, without one, by the zero bytes of ASCII text in a
+    16-bit encoding (every other byte zero in the first 64 bytes).
+    """
+    for mark, name in ((b"\xff\xfe\x00\x00", "UTF-32 (little-endian)"),
+                       (b"\x00\x00\xfe\xff", "UTF-32 (big-endian)"),
+                       (b"\xff\xfe", "UTF-16 (little-endian)"),
+                       (b"\xfe\xff", "UTF-16 (big-endian)")):
+        if head.startswith(mark):
+            return name
+    probe = head[:64]
+    if len(probe) >= 8 and len(probe) % 2 == 0:
+        if not any(probe[1::2]) and all(probe[0::2]):
+            return "UTF-16 (little-endian, no byte-order mark)"
+        if not any(probe[0::2]) and all(probe[1::2]):
+            return "UTF-16 (big-endian, no byte-order mark)"
+    return ""
+
+
+#: The first bytes of a gzip stream (RFC 1952 section 2.3.1).
+GZIP_MAGIC = b"\x1f\x8b"
+
+
+def is_gzip(path: str | os.PathLike) -> bool:
+    """True if the file starts with the gzip magic bytes ``1f 8b`` (whatever its name).
+
+    Parameters
+    ----------
+    path : path-like
+        A regular file.
+
+    Returns
+    -------
+    bool
+        The file is gzip-compressed.
+
+    Examples
+    --------
+    >>> is_gzip("no-such-file.csv.gz")
+    False
+    """
+    try:
+        with open(path, "rb") as handle:
+            return handle.read(2) == GZIP_MAGIC
+    except OSError:
+        return False
+
+
+def _read_gzip(path: str | os.PathLike, **kwargs: Any) -> Profile:
+    """Decompress to a private temporary file (at most MAX_DECOMPRESSED_BYTES) and read it."""
+    import gzip
+    import tempfile
+    import zlib
+
+    from ..budget import MAX_DECOMPRESSED_BYTES
+
+    src = str(path)
+    name = Path(src).name
+    inner = name[:-3] if name.lower().endswith(".gz") else name
+    with tempfile.TemporaryDirectory(prefix="jointride-gz-") as tmp:
+        target = os.path.join(tmp, inner or "profile")
+        total = 0
+        try:
+            with gzip.open(src, "rb") as fin, open(target, "xb") as fout:
+                while True:
+                    chunk = fin.read(1 << 20)
+                    if not chunk:
+                        break
+                    total += len(chunk)
+                    if total > MAX_DECOMPRESSED_BYTES:
+                        raise FormatError(src, None, f"gzip data larger than "
+                                          f"{MAX_DECOMPRESSED_BYTES} bytes once decompressed "
+                                          "(refused before it fills the disk)")
+                    fout.write(chunk)
+        except (OSError, EOFError, zlib.error) as exc:
+            raise FormatError(src, None, f"damaged gzip data ({exc})") from None
+        if is_gzip(target):
+            raise FormatError(src, None, "gzip data inside gzip data: decompress it once "
+                              "yourself")
+        try:
+            profile = read_profile(target, **kwargs)
+        except FormatError as exc:  # named by the file the user gave, not the temporary one
+            raise FormatError(src, exc.line, exc.problem.replace(target, src)) from None
+        except InputError as exc:
+            raise InputError(str(exc).replace(target, src)) from None
+    profile.source = src
+    profile.metadata["compression"] = "gzip"
+    return profile
 
 
 def read_profile(path: str | os.PathLike, **kwargs: Any) -> Profile:
@@ -188,7 +306,9 @@ def read_profile(path: str | os.PathLike, **kwargs: Any) -> Profile:
     Returns
     -------
     Profile
-        Elevations [m], spacing [m], start [m].
+        Elevations [m], spacing [m], start [m]. A gzip-compressed file (by its magic
+        bytes, ``.erd.gz``, ``.csv.gz`` ...) is read decompressed, noted in
+        ``metadata["compression"]``.
 
     Raises
     ------
@@ -206,6 +326,8 @@ def read_profile(path: str | os.PathLike, **kwargs: Any) -> Profile:
     (['LWP', 'RWP'], 0.025, 20001)
     """
     check_regular_file(path)  # by name and kind, before anything is opened
+    if is_gzip(path):  # .gz or not: by its magic bytes
+        return _read_gzip(path, **kwargs)
     kind = detect_format(path, kwargs.get("delimiter"))
     if kind == "text":
         return read_text(path, **kwargs)

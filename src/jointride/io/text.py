@@ -985,6 +985,130 @@ def _base_name(name: str) -> str:
     return base
 
 
+#: A number written with a decimal comma (``-2,668``, ``,5``, ``1,5e-3``).
+_COMMA_NUMBER = re.compile(r"[+-]?[0-9]*,[0-9]+(?:[eE][+-]?[0-9]+)?")
+#: A row of exactly two whole numbers joined by a comma (``-2,668``).
+_INT_COMMA_INT = re.compile(r"\s*([+-]?[0-9]+),([0-9]+)\s*")
+#: Data rows looked at to decide on decimal commas.
+DECIMAL_SNIFF_ROWS = 1000
+
+
+def _sample_rows(path: str | os.PathLike, n: int) -> tuple[list[str], list[str]]:
+    """The first non-blank, non-comment lines: (all of them, up to n + 1; the same without a
+    first line that is not numbers-like, taken as a header)."""
+    handle, _, bom = open_regular(path)
+    rows: list[str] = []
+    with handle:
+        budget = 1 << 22  # 4 MiB looked at, at most
+        while len(rows) <= n and budget > 0:
+            raw = handle.readline(1 << 20)
+            if not raw:
+                break
+            budget -= len(raw)
+            text = raw.decode("utf-8" if bom else "latin-1", errors="replace").strip()
+            if text and not text.startswith("#"):
+                rows.append(text)
+    if not rows:
+        return rows, rows
+    numeric = re.compile(r"[0-9+\-.,;\teE\s]+|.*(nan|NaN|NA).*")
+    data = rows[1:] if not numeric.fullmatch(rows[0]) else rows
+    return rows, data
+
+
+def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
+    """How a file writes decimal commas, if it does: its separator and why; None if not.
+
+    Two layouts are read (issue: European spreadsheets write ``-2,668`` for -2.668):
+
+    * fields separated by ``;`` or tabs, values with a comma (``0;-2,668;-2,708``);
+    * one value per row: every row two whole numbers joined by a comma
+      (``-2,668``), under a header of one name, or without a header when the
+      first numbers do not increase (a distance column would) and every second
+      number has the same count of digits (the decimals of a fixed format).
+
+    Parameters
+    ----------
+    path : path-like
+        A text profile.
+
+    Returns
+    -------
+    dict or None
+        ``{"separator": ";" | "\t" | None, "reason": str}``; None for a file with
+        decimal points.
+
+    Raises
+    ------
+    FormatError
+        When every row is two whole numbers joined by a comma and it cannot be told
+        whether they are one value with a decimal comma or two columns.
+    """
+    rows, data = _sample_rows(path, DECIMAL_SNIFF_ROWS)
+    src = str(path)
+    if not data or not any("," in r for r in data):
+        return None
+    for sep in (";", "\t"):
+        if all(sep in r for r in data):
+            fields = [t.strip() for r in data for t in r.split(sep)]
+            if any(_COMMA_NUMBER.fullmatch(t) for t in fields) and all(
+                    _COMMA_NUMBER.fullmatch(t) or _NUMBER.fullmatch(t) or t in _NA_SET
+                    for t in fields):
+                return {"separator": sep, "reason": f"fields separated by {sep!r} hold "
+                        "numbers with a comma (as -2,668)"}
+            return None
+    pairs = [_INT_COMMA_INT.fullmatch(r) for r in data]
+    if not all(pairs) or len(data) < 2:
+        return None
+    header = rows[0] if rows[0] is not data[0] else None
+    if header is not None:
+        names = [t for t in header.split(",") if t.strip()]
+        if len(names) == 1:
+            return {"separator": None, "reason": f"one column ({header.strip()!r}) and every "
+                    "row two whole numbers joined by a comma"}
+        return None  # a header of two names: two columns
+    whole = [int(m.group(1)) for m in pairs if m]
+    digits = {len(m.group(2)) for m in pairs if m}
+    if all(b > a for a, b in zip(whole, whole[1:], strict=False)):
+        return None  # the first numbers increase: a distance column and a value
+    if len(digits) == 1:
+        return {"separator": None, "reason": "every row two whole numbers joined by a comma, "
+                f"the first not increasing, the second always {digits.pop()} digits"}
+    raise FormatError(src, None, "every row is two whole numbers joined by a comma "
+                      f"({data[0]!r}): one value with a decimal comma, or two columns? Give "
+                      "--delimiter , to read two columns, or save the file with a point as "
+                      "the decimal mark")
+
+
+def _read_decimal_comma(path: str | os.PathLike, how: dict[str, Any], kwargs: dict[str, Any]
+                        ) -> Profile:
+    """Read a decimal-comma file through a converted private copy (``,`` -> ``.``)."""
+    import tempfile
+
+    src = str(path)
+    sep = how["separator"]
+    with tempfile.TemporaryDirectory(prefix="jointride-comma-") as tmp:
+        target = os.path.join(tmp, os.path.basename(src) or "profile")
+        handle, _, _ = open_regular(path)
+        with handle, open(target, "xb") as out:
+            for raw in handle:
+                if raw.lstrip().startswith(b"#"):
+                    out.write(raw)
+                else:
+                    out.write(raw.replace(b",", b"."))
+        try:
+            profile = read_text(target, **{**kwargs, "delimiter": sep if sep else ","},
+                                _decimal=False)
+        except FormatError as exc:  # named by the file the user gave
+            raise FormatError(src, exc.line, exc.problem.replace(target, src)) from None
+        except InputError as exc:
+            raise InputError(str(exc).replace(target, src)) from None
+    profile.source = src
+    profile.metadata["decimal_comma"] = how["reason"] + "; read with ',' as the decimal mark"
+    profile.metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
+                                     "inferred": True}
+    return profile
+
+
 def read_text(
     path: str | os.PathLike,
     *,
@@ -999,8 +1123,14 @@ def read_text(
     start: float | None = None,
     spacing_tolerance: float = SPACING_TOLERANCE,
     resample: float | None = None,
+    _decimal: bool = True,
 ) -> Profile:
     """Read a profile from a CSV or whitespace-delimited text file.
+
+    Decimal commas (``0;-2,668;-2,708``, or one value per row ``-2,668``) are
+    detected when no ``delimiter`` is given (:func:`decimal_comma`) and read as
+    such, noted in ``metadata["decimal_comma"]``; a file where that cannot be told
+    is refused with the fix.
 
     Lines starting with ``#`` before the data are comments; a comment
     ``# metadata: {...}`` (as written by older versions of :func:`write_csv`)
@@ -1067,6 +1197,14 @@ def read_text(
         not a regular file.
     """
     src = str(path)
+    if _decimal and delimiter is None:
+        how = decimal_comma(path)
+        if how is not None:
+            return _read_decimal_comma(path, how, dict(
+                distance_column=distance_column, columns=columns, spacing=spacing,
+                elevation_unit=elevation_unit, distance_unit=distance_unit, header=header,
+                names=names, start=start, spacing_tolerance=spacing_tolerance,
+                resample=resample))
     metadata: dict[str, Any] = {}
     written: dict[str, Any] = {}  # what write_csv recorded about the file itself
     written_line: int | None = None
@@ -1110,8 +1248,6 @@ def read_text(
         if "\r" in first_data:
             raise FormatError(src, line_no, _LONE_CR)
         sep = delimiter if delimiter is not None else _sniff(first_data)
-        metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
-                                 "inferred": delimiter is None}
         from ._fastparse import count_fields
 
         nfields = count_fields(first_data.encode("utf-8", errors="replace"), sep)
@@ -1137,8 +1273,10 @@ def read_text(
         _no_duplicates(src, line_no, "column names", col_names)
         side = _read_sidecar(src, col_names, written, metadata)
         stated = _written_fields(src, written_line if side is None else None, written)
-        if written:  # a file write_csv wrote: its delimiter is its own, not a guess
-            metadata["delimiter"]["inferred"] = False
+        # how this read split the fields (a sidecar's entry was an earlier read's); a file
+        # write_csv wrote has its own delimiter, not a guess
+        metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
+                                 "inferred": delimiter is None and not written}
         values = read_block(src, handle, data_offset, data_line, ncols, sep,
                             require_line_end=True, expected_rows=stated.get("n_samples"))
     if "n_samples" in stated and values.shape[0] != stated["n_samples"]:
@@ -1390,8 +1528,8 @@ def sidecar_path(path: str | os.PathLike) -> str:
 
 #: Metadata keys that describe how a file was read; from a sidecar they describe an earlier
 #: read, and are kept under ``<key>_before``.
-_READ_KEYS = ("resampled", "distance_column_inferred", "sidecar_ignored", "delimiter",
-              "decimal_comma", "compression")
+_READ_KEYS = ("resampled", "distance_column_inferred", "sidecar_ignored", "decimal_comma",
+              "compression")
 
 
 def _read_sidecar(
