@@ -261,3 +261,20 @@ def test_example_button_in_us_units_and_api_page(page, live_server, capsys):
     page.goto(base + "/docs")
     page.locator("h2", has_text="GET /api/joint").first.wait_for()
     assert page.locator("td", has_text="slab_length").count() >= 1
+
+
+def test_channel_names_are_text_not_markup(page, live_server):
+    """A channel named as markup is shown as text; no script of it runs (issue 18)."""
+    base, _ = live_server
+    name = "<img src=x onerror=window.__xss=1>"
+    rows = "".join(f"{0.025 * i:.3f},{0.001 * ((i * 7) % 11 - 5):.4f},"
+                   f"{0.001 * ((i * 5) % 13 - 6):.4f}\n" for i in range(4001))
+    body = f"distance_m,{name},right_m\n{rows}".encode()
+    page.goto(base + "/profiles")
+    page.set_input_files("#files", files=[{"name": "x.csv", "mimeType": "text/csv",
+                                           "buffer": body}])
+    page.click("#analyse")
+    page.wait_for_selector(".card[data-iri]")
+    assert page.evaluate("window.__xss") is None
+    assert page.locator("#report img").count() == 0
+    assert name in page.locator("#report").inner_text()

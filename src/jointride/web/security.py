@@ -16,10 +16,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-#: Content-Security-Policy of every response: scripts and styles from the app only (no
-#: inline script, no eval), no plugins, no framing by another site. Plotly draws into
-#: ``style`` attributes, hence ``style-src 'unsafe-inline'`` (styles run no code).
-CSP = ("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+#: Content-Security-Policy of every response: scripts from the app's own files only (no
+#: inline script, no inline event handler), no plugins, no framing by another site. The
+#: plotly.js bundle compiles some functions at run time (``new Function``), hence
+#: ``'unsafe-eval'``: it lets the app's own scripts evaluate strings, never markup put in
+#: the page run. Plotly draws into ``style`` attributes, hence ``style-src
+#: 'unsafe-inline'`` (styles run no code).
+CSP = ("default-src 'self'; script-src 'self' 'unsafe-eval'; "
+       "style-src 'self' 'unsafe-inline'; "
        "img-src 'self' data: blob:; object-src 'none'; base-uri 'none'; "
        "frame-ancestors 'none'; form-action 'self'")
 
