@@ -12,7 +12,9 @@ features that matter for ride are short (Karamihas & Gillespie 2002, abstract).
 
 The runs are aligned by the lag that maximises the agreement, searched within
 ``+- max_offset`` (a documented option, default :data:`DEFAULT_MAX_OFFSET`),
-and the agreement at that lag is rated by
+counted in samples from each run's first sample: the runs' start distances
+(``Profile.start``) are not used, so two identical runs whose files start at 0 m
+and at 1 m align at lag 0. The agreement at that lag is rated by
 
 .. math::
 

@@ -10,8 +10,11 @@ periodograms (Welch 1967; :func:`scipy.signal.welch`):
   grade and a constant offset do not leak into the low wavenumbers) and
   multiplied by a Hann window;
 * the periodograms are averaged (arithmetic mean) and scaled as a one-sided
-  density: :math:`\\int_0^{n_N} G_d(n)\\,dn` equals the variance of the
-  detrended elevation. [m^2]
+  density: :math:`\\int_0^{n_N} G_d(n)\\,dn` equals the variance of a
+  detrended signal whose power is even over each segment (a whole-cycle
+  sinusoid); for a random profile it is the mean Hann-weighted variance of the
+  detrended segments, which differs from the plain variance by the profile's
+  non-stationarity (docs/analyses/psd.md). [m^2]
 
 Wavenumber (spatial frequency) ``n`` is in cycles/m, so the elevation PSD
 ``G_d`` is in m^2/(cycles/m) = m^3 and the slope PSD ``G_s`` (slope being
