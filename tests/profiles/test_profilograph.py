@@ -54,7 +54,7 @@ def test_multi_wheel_layout_closed_form():
     wavelength, amp = 5.0, 0.002
     y = _sinusoid(amp, wavelength, 12, offs)
     _, t = profilograph_trace(y, DX, offs)
-    k = np.round(np.array(offs) / DX) * DX
+    k = np.array(offs)  # exact: the supports between samples are interpolated
     expected = amp * abs(1 - np.mean(np.cos(2 * np.pi * k / wavelength)))
     assert np.max(np.abs(t)) == pytest.approx(expected, rel=1e-3)
 
@@ -92,12 +92,56 @@ def test_units_round_trip():
 
 
 def test_segments_partition_the_trace():
-    wavelength = 2 / 3 * FRAME_LENGTH
-    res = profilograph(_sinusoid(0.005, wavelength, 30), DX, segment_length=50.0)
-    total = sum(s["scallop_sum_mm"] for s in res.segments)
-    length = sum(s["length_m"] for s in res.segments)
-    assert length == pytest.approx(res.position[-1] - res.position[0])
-    assert total / 1000 / length == pytest.approx(res.profile_index)
+    """Issue 18: a bump on a segment boundary counts once; the whole-run PI is one band's."""
+    dx = 0.025
+    x = np.arange(12305) * dx
+    z = np.zeros_like(x)
+    z[(x >= 103.8 - 1e-9) & (x < 104.1 - 1e-9)] = 0.010  # 10 mm over 0.3 m
+    runs = {L: profilograph(z, dx, segment_length=L) for L in (10.0, 100.0, 1000.0, None)}
+    one = runs[None]
+    for res in runs.values():
+        assert res.profile_index == pytest.approx(one.profile_index, rel=1e-12)
+        # each scallop once (before: the bump counted in both segments, PI +60 %); the
+        # sums differ from the whole run's only by each segment's own band centre
+        assert sum(s["n_scallops"] for s in res.segments) == 3
+        assert sum(s["scallop_sum_mm"] for s in res.segments) == pytest.approx(
+            one.segments[0]["scallop_sum_mm"], rel=0.02)
+        assert sum(s["length_m"] for s in res.segments) == pytest.approx(
+            res.position[-1] - res.position[0])
+    # the bump (+10 mm) and its two support dips (-5 mm each), band 5.08 mm: 3 scallops
+    # of 10 - 2.54 and 5 - 2.54 mm over the trace length
+    length = one.position[-1] - one.position[0]
+    expected = (10 - 2.54 + 2 * (5 - 2.54)) / 1000 / length
+    assert one.profile_index == pytest.approx(expected, rel=1e-9)
+
+
+def test_whole_run_pi_does_not_depend_on_the_segment_length():
+    rng = np.random.default_rng(7)
+    y = np.cumsum(rng.normal(scale=2e-4, size=20001))  # a random-walk profile, 25 mm
+    values = {L: profilograph(y, 0.025, segment_length=L).profile_index
+              for L in (10.0, 100.0, None)}
+    assert values[10.0] == values[100.0] == values[None]
+
+
+def test_frame_exact_at_any_spacing():
+    """Issue 18: the 25 ft frame on 0.25 m samples (it was 7.50 m, PI +8.6 %)."""
+    pis = {}
+    for dx in (0.25, 0.025, 0.001):
+        x = np.arange(int(round(300 / dx)) + 1) * dx
+        pis[dx] = profilograph(0.005 * np.sin(2 * np.pi * x / 5.0), dx).profile_index
+    # linear interpolation between samples 0.25 m apart on a 5 m wave: within 0.5 %
+    assert pis[0.25] == pytest.approx(pis[0.001], rel=5e-3)
+    assert pis[0.025] == pytest.approx(pis[0.001], rel=1e-4)
+    res = profilograph(np.zeros(400), 0.25)
+    assert res.support_offsets == (-FRAME_LENGTH / 2, FRAME_LENGTH / 2)
+
+
+def test_short_last_segment_flagged():
+    res = profilograph(np.zeros(4327), 0.025, segment_length=10.0)  # 100.5 m of trace
+    last = res.segments[-1]
+    assert last["partial"] and last["length_m"] < 1.0
+    assert not any(s["partial"] for s in res.segments[:-1])
+    assert any("less than a tenth" in n for n in res.notes)
 
 
 def test_single_bump_found_by_template():

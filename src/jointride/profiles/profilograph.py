@@ -170,8 +170,10 @@ def profilograph_trace(
     spacing : float
         Sample interval. [m]
     support_offsets : tuple of float
-        Support wheels' distances from the recording wheel (negative behind),
-        rounded to whole samples. [m]
+        Support wheels' distances from the recording wheel (negative behind), at
+        any spacing: a support wheel between two samples stands on the straight line
+        between them (linear interpolation), so the frame is 25 ft long exactly, not
+        rounded to whole samples (7.60 m at 25 mm, 7.50 m at 0.25 m). [m]
 
     Returns
     -------
@@ -179,6 +181,13 @@ def profilograph_trace(
         Sample index of the recording wheel for each trace value.
     trace : ndarray
         ``z(x) - mean_j z(x + d_j)``. [m]
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> _, t = profilograph_trace(np.arange(40.0) ** 2, 1.0, (-2.5, 2.5))
+    >>> float(t[0])  # -6.25 for the curve x^2; its chords between samples give -6.5
+    -6.5
     """
     y = np.asarray(elevation, dtype=float)
     if y.ndim != 1:
@@ -190,34 +199,51 @@ def profilograph_trace(
     if offs.ndim != 1 or len(offs) < 2 or not np.isfinite(offs).all():
         raise InputError(f"support_offsets={support_offsets!r}: expected at least two "
                          "finite distances [m]")
-    k = np.round(offs / dx).astype(int)
-    if (k >= 0).all() or (k <= 0).all():
+    f = offs / dx
+    near = np.round(f)
+    f = np.where(np.abs(f - near) <= 1e-9, near, f)  # on a sample within float rounding
+    if (f >= 0).all() or (f <= 0).all():
         raise InputError(f"support_offsets={support_offsets!r}: expected support wheels "
                          "both behind and ahead of the recording wheel")
-    lo, hi = -int(k.min()), len(y) - 1 - int(k.max())
+    k0 = np.floor(f).astype(int)
+    w = f - k0
+    lo, hi = -int(k0.min()), len(y) - 1 - int(np.ceil(f.max()))
     if hi < lo:
         raise InputError(f"profile of {(len(y) - 1) * dx:.3g} m: shorter than the "
-                         f"profilograph ({(k.max() - k.min()) * dx:.3g} m)")
+                         f"profilograph ({(offs.max() - offs.min()):.3g} m)")
     idx = np.arange(lo, hi + 1)
-    ref = np.mean([y[idx + kj] for kj in k], axis=0)
-    return idx, y[idx] - ref
+    ref = np.zeros(len(idx))
+    for kj, wj in zip(k0, w, strict=True):
+        if wj == 0.0:
+            ref += y[idx + kj]
+        else:  # z(x + d) on the chord between the samples either side
+            ref += (1.0 - wj) * y[idx + kj] + wj * y[idx + kj + 1]
+    return idx, y[idx] - ref / len(k0)
 
 
-def _scallops(t: NDArray, half_band: float, min_height: float,
-              min_samples: int) -> tuple[int, float]:
-    """Count and summed height of the excursions of ``t`` outside ``[-half_band, half_band]``."""
-    n, total = 0, 0.0
+def _scallop_list(t: NDArray, half_band: float, min_height: float,
+                  min_samples: int) -> list[tuple[int, float]]:
+    """(peak index, height beyond the band edge) of each excursion of ``t`` outside
+    ``[-half_band, half_band]``, each once, in the order found."""
+    out = []
     for sign in (1.0, -1.0):
         e = sign * t - half_band
         over = np.isfinite(e) & (e > 0)
         padded = np.concatenate([[False], over, [False]]).astype(np.int8)
         edges = np.flatnonzero(np.diff(padded))
         for s, f in zip(edges[0::2], edges[1::2], strict=True):
-            h = float(np.max(e[s:f]))
+            j = s + int(np.argmax(e[s:f]))
+            h = float(e[j])
             if h >= min_height and (f - s) >= min_samples:
-                n += 1
-                total += h
-    return n, total
+                out.append((j, h))
+    return out
+
+
+def _scallops(t: NDArray, half_band: float, min_height: float,
+              min_samples: int) -> tuple[int, float]:
+    """Count and summed height of the excursions of ``t`` outside ``[-half_band, half_band]``."""
+    found = _scallop_list(t, half_band, min_height, min_samples)
+    return len(found), float(sum(h for _, h in found))
 
 
 def _bumps(t: NDArray, pos: NDArray, span_samples: int, height: float) -> list[dict[str, Any]]:
@@ -273,7 +299,15 @@ def profilograph(
         Band width, e.g. 0.2 in = 5.08 mm or 0. [m]
     segment_length : float, optional
         Report the Profile Index per segment of this length (e.g. 0.1 mi) [m];
-        default one segment over the whole trace.  A last short segment is kept.
+        default one segment over the whole trace. The segments partition the trace:
+        segment i holds the samples ``start + i L <= x < start + (i + 1) L`` (the
+        last one its end sample too), its band is centred on the mean of those
+        samples, and each scallop -- found once over the whole trace against that
+        piecewise band -- counts in the segment of its peak, so a scallop across a
+        boundary counts once. A last segment shorter than ``L`` is flagged
+        ``partial``; one shorter than a tenth of ``L`` also gets a note (its Profile
+        Index rests on a few metres). The whole-run Profile Index is that of one
+        band over the whole trace, whatever ``L``.
     support_offsets : tuple of float
         Support wheels' distances from the recording wheel. [m]
     min_scallop_height : float
@@ -317,30 +351,47 @@ def profilograph(
                          f"one sample interval ({dx:g} m)")
     seg_n = max(seg_n, 1)
     min_samples = max(int(np.ceil(min_scallop_length / dx - 1e-9)), 1)
+    half = blanking_band / 2.0
+    n_int = max(len(t) - 1, 1)
+    # the partition: segment of each sample, half-open [s, s + seg_n), the end sample in the last
+    starts = np.arange(0, n_int, seg_n)
+    seg_of = np.minimum(np.arange(len(t)) // seg_n, len(starts) - 1)
+    centres = np.zeros(len(starts))
+    for i, s in enumerate(starts):
+        piece = t[seg_of == i]
+        centres[i] = float(np.nanmean(piece)) if np.isfinite(piece).any() else 0.0
+    found = _scallop_list(t - centres[seg_of], half, min_scallop_height, min_samples)
+    counts = np.zeros(len(starts), dtype=int)
+    sums = np.zeros(len(starts))
+    for j, h in found:
+        counts[seg_of[j]] += 1
+        sums[seg_of[j]] += h
     segments = []
-    total_sum, total_len = 0.0, 0.0
-    for s in range(0, max(len(t) - 1, 1), seg_n):
+    for i, s in enumerate(starts):
         e = min(s + seg_n, len(t) - 1)
-        piece = t[s: e + 1] if e > s else t[s: s + 1]
-        centre = float(np.nanmean(piece)) if np.isfinite(piece).any() else 0.0
-        n_sc, h_sum = _scallops(piece - centre, blanking_band / 2.0, min_scallop_height,
-                                min_samples)
         length = (e - s) * dx
-        pi = h_sum / length if length > 0 else float("nan")
-        total_sum += h_sum
-        total_len += length
+        pi = sums[i] / length if length > 0 else float("nan")
+        partial = segment_length is not None and e - s < seg_n
         segments.append({
             "start_m": float(pos[s]), "end_m": float(pos[e]), "length_m": length,
-            "n_scallops": n_sc, "scallop_sum_mm": h_sum * 1000.0,
+            "partial": bool(partial),
+            "n_scallops": int(counts[i]), "scallop_sum_mm": float(sums[i]) * 1000.0,
             "profile_index_mm_per_km": pi * 1e6,
-            "band_centre_mm": centre * 1000.0,
+            "band_centre_mm": centres[i] * 1000.0,
         })
+        if partial and e - s < 0.1 * seg_n:
+            notes.append(f"last segment {pos[s]:.3f}-{pos[e]:.3f} m is {length:.3g} m long, "
+                         f"less than a tenth of the {seg_n * dx:g} m segment length: its "
+                         "Profile Index rests on little data")
+    whole = t - (float(np.nanmean(t)) if np.isfinite(t).any() else 0.0)
+    _, total_sum = _scallops(whole, half, min_scallop_height, min_samples)
+    total_len = (len(t) - 1) * dx
     span_n = int(round(bump_span / dx))
     if span_n < 2:
         raise InputError(f"bump_span={bump_span!r} m: expected at least two sample intervals")
     bumps = _bumps(t, pos, span_n, bump_height)
     pi_all = total_sum / total_len if total_len > 0 else float("nan")
-    offs = tuple(float(v) for v in np.round(np.asarray(support_offsets) / dx) * dx)
+    offs = tuple(float(v) for v in support_offsets)  # exact: interpolated between samples
     return ProfilographResult(position=pos, trace=t, segments=segments, profile_index=pi_all,
                               bumps=bumps, blanking_band=float(blanking_band),
                               support_offsets=offs, channel=channel, notes=notes)
