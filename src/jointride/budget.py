@@ -185,5 +185,6 @@ def steady_state_samples(period: float, spacing: float | None = None) -> int:
     return n_periods * n_per + max(1, round(0.25 / (period / n_per)))
 
 
-__all__ = ["MAX_DECOMPRESSED_BYTES", "MAX_SIMULATED_SAMPLES", "MAX_VALUES", "WEB_MAX_SIMULATED_SAMPLES", "check_count",
-           "check_resample", "grid_samples", "steady_state_samples"]
+__all__ = ["MAX_DECOMPRESSED_BYTES", "MAX_SIMULATED_SAMPLES", "MAX_VALUES",
+           "WEB_MAX_SIMULATED_SAMPLES", "check_count", "check_resample", "grid_samples",
+           "steady_state_samples"]

@@ -189,7 +189,7 @@ def test_decimal_comma_values_read_as_written(tmp_path_factory, values):
     np.testing.assert_allclose(p.channel("z"), np.round(values, 4), atol=1e-12)
 
 
-# ----------------------------------------------------------------------------- gzip, UTF-16, long lines
+# ------------------------------------------------------------------- gzip, UTF-16, long lines
 
 
 def test_gzip_read_by_magic_bytes(tmp_path, erd):

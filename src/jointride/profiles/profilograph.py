@@ -357,7 +357,7 @@ def profilograph(
     starts = np.arange(0, n_int, seg_n)
     seg_of = np.minimum(np.arange(len(t)) // seg_n, len(starts) - 1)
     centres = np.zeros(len(starts))
-    for i, s in enumerate(starts):
+    for i in range(len(starts)):
         piece = t[seg_of == i]
         centres[i] = float(np.nanmean(piece)) if np.isfinite(piece).any() else 0.0
     found = _scallop_list(t - centres[seg_of], half, min_scallop_height, min_samples)
@@ -367,8 +367,9 @@ def profilograph(
         counts[seg_of[j]] += 1
         sums[seg_of[j]] += h
     segments = []
-    for i, s in enumerate(starts):
-        e = min(s + seg_n, len(t) - 1)
+    for i, s0 in enumerate(starts):
+        s = int(s0)
+        e = int(min(s + seg_n, len(t) - 1))
         length = (e - s) * dx
         pi = sums[i] / length if length > 0 else float("nan")
         partial = segment_length is not None and e - s < seg_n

@@ -834,7 +834,7 @@ def compare_header_iri(
     return records, warns
 
 
-# --------------------------------------------------------------------------- what the reader assumed
+# ------------------------------------------------------------------- what the reader assumed
 
 #: Sample intervals road profilers use, in metres: 5, 10, 12.5, 20, 25, 50, 100, 125, 150,
 #: 250 mm and 1/2, 1, 2, 3, 6 in and 1 ft (ASTM E950 classes, ProVAL and LTPP files). [m]

@@ -600,7 +600,6 @@ async def receive_upload(request: Any, directory: str, limit: int) -> UploadForm
                       "on_headers_finished": on_headers_finished, "on_part_data": on_part_data,
                       "on_part_end": on_part_end}
     from anyio import to_thread
-
     from python_multipart.exceptions import FormParserError
 
     if len(copts[b"boundary"]) > 70:  # RFC 2046 section 5.1.1: 1 to 70 characters
