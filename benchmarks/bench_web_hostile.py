@@ -73,6 +73,8 @@ def post_file(url: str, name: str, data: bytes, fields: dict[str, str]) -> tuple
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--requests", type=int, default=40, help="joint cases timed")
+    ap.add_argument("--no-background", action="store_true",
+                    help="time the joint cases alone (the baseline)")
     args = ap.parse_args()
     from jointride.budget import WEB_MAX_SIMULATED_SAMPLES, steady_state_samples
 
@@ -120,8 +122,9 @@ def main() -> None:
                 background.append(("upload", *post_file(base + "/api/profiles",
                                                         "example.erd", example, {})))
 
-        threads = [threading.Thread(target=f, daemon=True)
-                   for f in (sweeper, sweeper, uploader, uploader)]
+        threads = [] if args.no_background else [
+            threading.Thread(target=f, daemon=True)
+            for f in (sweeper, sweeper, uploader, uploader)]
         for t in threads:
             t.start()
         time.sleep(1.0)  # the background work under way
@@ -134,7 +137,8 @@ def main() -> None:
         for t in threads:
             t.join(timeout=300)
         a = np.array(lat)
-        print(f"sweep of {n_values} time-domain values (the budget's largest) x2 and "
+        print("nothing in the background" if args.no_background else
+              f"sweep of {n_values} time-domain values (the budget's largest) x2 and "
               "example upload x2 in the background")
         print(f"/api/joint: n={a.size} p50={np.percentile(a, 50):.0f} ms "
               f"p95={np.percentile(a, 95):.0f} ms max={a.max():.0f} ms")
