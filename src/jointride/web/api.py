@@ -1187,8 +1187,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     # speed. One pair per event loop (a limiter belongs to its loop).
     cores = max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                 else (os.cpu_count() or 1))
-    # (sweeps, up to a second each by jointride.budget, run in worker processes: .workers)
-    slots = {"model": cores, "profiles": max(1, cores - 1)}
+    # sweeps (up to about a second each, jointride.budget) queue on their own slots, so the
+    # quick cases keep their own
+    slots = {"model": cores, "profiles": max(1, cores - 1), "sweep": max(1, cores - 1)}
     limiters: dict[tuple[str, int], Any] = {}
 
     async def run_in_threadpool(func: Any, *args: Any, kind: str = "model") -> Any:
@@ -1250,11 +1251,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     async def api_sweep(request: Request) -> Any:
         """The document of `jointride sweep PARAMETER --json`: one row per value (the
         paper's Figures 3 and 4 for `parameter=fault`)."""
-        from .workers import run_in_process
-
-        # in a worker process: a time-domain sweep (up to its budget) holds no lock the
-        # quick cases of other users need
-        return await run_in_process(sweep_document_of, items(request))
+        return await run_in_threadpool(sweep_document_of, items(request), kind="sweep")
 
     @app.get("/api/joint/shape", openapi_extra=joint_params(), responses={422: error_doc},
              tags=["joint model"])
