@@ -114,3 +114,12 @@ def test_pages_carry_a_csp_without_inline_script(client):
 def test_allowed_hosts():
     assert allowed_hosts("127.0.0.1", 8050, ["road.lan"])[-1] == "road.lan"
     assert allowed_hosts("192.168.1.5") == ["192.168.1.5"]
+
+
+@pytest.mark.parametrize("name", ["xlsx", "pdf"])
+def test_report_paths_are_not_form_fields(client, example_csv, name):
+    """Before: accepted and ignored, and the path's error told which directories exist."""
+    r = client.post("/api/profiles", files={"files": ("example.csv", example_csv.read_bytes())},
+                    data={name: "/etc/passwd.xlsx"})
+    assert r.status_code == 422
+    assert r.json()["field"] == name and "/etc" not in r.json()["detail"]

@@ -55,7 +55,7 @@ _SUFFIXES = (".erd", ".pro", ".csv", ".txt", ".dat", ".tsv")
 
 #: Options that write files, pick workers or print text: not available over HTTP.
 REFUSED = ("json", "help", "version", "csv", "plot", "parquet", "resume", "workers",
-           "scheduler", "quiet")
+           "scheduler", "quiet", "xlsx", "pdf")  # reports: POST /api/reports/{kind}
 
 _FIELD = re.compile(r"'--([a-z0-9-]+)'|^--([a-z0-9-]+)")
 
