@@ -328,8 +328,6 @@ class IriJob:
         )
         if not rep.source:
             rep.source = path
-        if isinstance(profile.metadata.get("resampled"), dict):
-            rep.notes.append(resample_note(profile.metadata["resampled"]))
         out.n_samples = int(profile.elevation.shape[0]) * len(names)
         if self.text == "full":
             out.text = _iri_text(path, rep, self.units)

@@ -200,15 +200,7 @@ def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, 
     """
     record = max_fault_record_of({"target": target, "limit_text": limit_text, "vehicle": vehicle,
                                   "speed": speed, "base_road": base_road, **kw})
-    from ..model.records import joint_inputs_of
-
-    geo, vk = joint_inputs_of({**kw, "vehicle": vehicle, "speed": speed})
-    car = vk["vehicle"]
-    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
-              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
-              "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": float(speed),
-              "base_road": base_road}  # the inputs echoed first, as ``joint`` prints them
-    emit({**inputs, **record.to_dict()}, as_json, system)
+    emit(record.to_dict(), as_json, system)  # its inputs first, then the answer
 
 
 @click.command("random-faults", short_help="Random faults: the RMS rule beside the exact answer.")

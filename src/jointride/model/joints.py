@@ -22,6 +22,7 @@ speed is asked for; jerk and PSI use ``vehicle`` at ``speed``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -519,3 +520,37 @@ def evaluate_joint(
     geo = {f"{k}_m" if k != "pattern" else k: v for k, v in geometry.to_dict().items()}
     result.inputs = {**geo, **result.inputs}
     return result
+def steady_state_samples(period: float, spacing: float | None = None) -> int:
+    """Samples the time-domain E1926 simulation of a periodic profile allocates. [-]
+
+    As :func:`jointride.model.joints.steady_state_iri` samples it: whole periods
+    covering the lead-in and the averaging length, at ``period / round(period /
+    spacing)``, plus one 250 mm base; by default at the finer interval used for
+    profiles with jumps, and the most samples per period it may take (an upper bound).
+
+    Parameters
+    ----------
+    period : float
+        Period of the profile (slab length plus joint width; for a sequence of M
+        joints M times that). [m]
+    spacing : float, optional
+        Sample interval [default: ``TIME_DOMAIN_SPACING_JUMPS``, 0.5 mm]. [m]
+
+    Returns
+    -------
+    int
+        The count. [-]
+
+    Examples
+    --------
+    >>> steady_state_samples(4.51)  # 89 periods of at most 10,826 samples, a 250 mm base
+    974940
+    """
+    h = TIME_DOMAIN_SPACING_JUMPS if spacing is None else spacing
+    # the simulation takes n within 20 % of period / h (joints._samples_per_period, so that
+    # its 250 mm base is whole): the top of that range bounds it without the search
+    n_per = int(max(1, round(period / h)) * 1.2) + 2
+    n_periods = math.ceil(LEAD_IN / period) + math.ceil(AVERAGE_LENGTH / period)
+    return n_periods * n_per + max(1, round(0.25 / (period / n_per)))
+
+

@@ -659,7 +659,12 @@ def max_fault_record(target: str, limit: float | str, *,
                             wheel_load=wheel_load, tire_width=tire_width,
                             tire_radius=tire_radius)
     rec = max_fault(target, lim, geo, base_road_of(base_road), vehicle=vehicle, speed=speed)
-    return Record(rec, rec)
+    # the inputs first, as ``joint`` prints them: what the answer holds for
+    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
+              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
+              "vehicle": str(getattr(vehicle, "name", vehicle)), "speed_m_per_s": float(speed),
+              "base_road": str(base_road)}
+    return Record({**inputs, **rec}, rec)
 
 
 def random_faults_record(faults: str | Sequence[float] | None = None, *, n_joints: int = 50,

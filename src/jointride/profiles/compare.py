@@ -12,7 +12,9 @@ features that matter for ride are short (Karamihas & Gillespie 2002, abstract).
 
 The runs are aligned by the lag that maximises the agreement, searched within
 ``+- max_offset`` (a documented option, default :data:`DEFAULT_MAX_OFFSET`),
-and the agreement at that lag is rated by
+counted in samples from each run's first sample: the runs' start distances
+(``Profile.start``) are not used, so two identical runs whose files start at 0 m
+and at 1 m align at lag 0. The agreement at that lag is rated by
 
 .. math::
 
@@ -178,6 +180,9 @@ def resample(elevation: ArrayLike, spacing: float, new_spacing: float) -> NDArra
     if h == dx:
         return y.copy()
     length = (len(y) - 1) * dx
+    from ..budget import check_resample
+
+    check_resample(length, h, 1, field="new_spacing")  # before the grid is allocated
     n = int(math.floor(length / h + 1e-9)) + 1
     return np.interp(np.arange(n) * h, np.arange(len(y)) * dx, y)
 

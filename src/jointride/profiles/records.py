@@ -171,6 +171,7 @@ class FaultsRecord:
 
         frame = pd.concat(self.frames, ignore_index=True)
         frame["warnings"] = warnings_column(self.quality.warnings)
+        frame["notes"] = warnings_column(self.quality.notes)
         return to_us(frame) if units == "us" else frame
 
     def sections_frame(self, units: str = "si") -> Any:
