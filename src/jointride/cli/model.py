@@ -361,14 +361,7 @@ def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, 
 
     The base road (--base-road) sets what the joints are added to; --fault is not used.
     """
-    record = max_fault_record(target, limit_text, vehicle, speed, base_road, **kw)
-    geo, _ = build_geometry(dict(kw))  # the inputs echoed first, as ``joint`` prints them
-    car = resolve_vehicle(vehicle, dict(kw))
-    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
-              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
-              "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": float(speed),
-              "base_road": base_road}
-    emit({**inputs, **record}, as_json, system)
+    emit(max_fault_record(target, limit_text, vehicle, speed, base_road, **kw), as_json, system)
 
 
 def max_fault_record(target: str, limit_text: str, vehicle: str, speed: float, base_road: str,
@@ -393,8 +386,9 @@ def max_fault_record(target: str, limit_text: str, vehicle: str, speed: float, b
     Returns
     -------
     dict
-        ``max_fault_mm`` [mm] and the indices at that fault
-        (:func:`jointride.model.sweeps.max_fault`).
+        The inputs (slab length [m], joint width [mm], pattern, contact length [mm],
+        vehicle, speed [m/s], base road), then ``max_fault_mm`` [mm] and the indices at
+        that fault (:func:`jointride.model.sweeps.max_fault`).
 
     Examples
     --------
@@ -419,7 +413,12 @@ def max_fault_record(target: str, limit_text: str, vehicle: str, speed: float, b
         check_range(limit, "psi", "--limit", limit_text)
     car = resolve_vehicle(vehicle, kw)
     geo, _ = build_geometry(kw)
-    return max_fault(target, limit, geo, _base_road(base_road), vehicle=car, speed=speed)
+    inputs = {"slab_length_m": geo.slab_length, "joint_width_mm": 1000.0 * geo.joint_width,
+              "pattern": geo.pattern, "contact_length_mm": 1000.0 * geo.contact_length,
+              "vehicle": str(getattr(car, "name", car)), "speed_m_per_s": float(speed),
+              "base_road": base_road}  # echoed first, as ``joint`` prints its inputs
+    return {**inputs, **max_fault(target, limit, geo, _base_road(base_road), vehicle=car,
+                                  speed=speed)}
 
 
 @click.command("random-faults", short_help="Random faults: the RMS rule beside the exact answer.")
