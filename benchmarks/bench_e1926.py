@@ -16,6 +16,11 @@ Times (median of R runs after one warm-up run) of
   by side with the sequential kernel in the same run (the "x sequential" column);
   block sums with 10 m blocks; a strided view;
 * the jerk (PSI) kernels, sequential and chunked;
+* with ``--lane-table 4,8,16`` (only): ``jointride.iri`` and the chunked kernel against
+  the plain compiled sequential recursion, interleaved in one process per lane count
+  (``JOINTRIDE_E1926_LANES``), on one core and on all cores, with the load average
+  beside each row (re-measured above ``--max-load``), the CPU model, its vector
+  features and the library versions;
 * with ``--lanes 16,32``: the chunked kernel rebuilt (uncached) with other numbers of
   interleaved lanes (multiples of 4), to choose ``LANES`` on a quiet machine;
 * with ``--against REV``: the chunked kernel of git revision ``REV`` (its
@@ -56,8 +61,13 @@ from jointride.standards.e1926 import (
     transition_matrices,
 )
 
+SIMD_FEATURES = ("sse2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
 
-def machine() -> str:
+
+def cpu_line() -> str:
+    """CPU model (``/proc/cpuinfo``), LLVM's name for it and its vector features."""
+    from llvmlite import binding as llb
+
     cpu = "unknown"
     try:
         with open("/proc/cpuinfo") as fh:
@@ -67,11 +77,25 @@ def machine() -> str:
                     break
     except OSError:
         pass
+    name, flat = llb.get_host_cpu_name(), llb.get_host_cpu_features().flatten()
+    simd = [f for f in SIMD_FEATURES if f"+{f}" in flat.split(",")]
+    return (f"CPU: {cpu} (LLVM: {name}), {os.cpu_count()} logical cores, vector features "
+            f"{' '.join(simd) or '-'}; E1926 lanes for this host "
+            f"{_kernel_jit.host_lanes(name, flat)}")
+
+
+def versions() -> str:
+    import llvmlite
+
+    return (f"Python {platform.python_version()}, numpy {np.__version__}, "
+            f"numba {numba.__version__}, llvmlite {llvmlite.__version__}")
+
+
+def machine() -> str:
     return (
-        f"CPU: {cpu}, {os.cpu_count()} logical cores, numba threads "
+        f"{cpu_line()}; numba threads "
         f"{numba.get_num_threads()} ({numba.threading_layer() if _ran_parallel else '-'}); "
-        f"Python {platform.python_version()}, numpy {np.__version__}, "
-        f"scipy {scipy.__version__}, numba {numba.__version__}"
+        f"{versions()}, scipy {scipy.__version__}"
     )
 
 
@@ -105,8 +129,11 @@ def kernel_variant(lanes: int, src: str | None = None, name: str = "") -> types.
     if src is None:
         src = open(_kernel_jit.__file__).read()
     src = src.replace("cache=True", "cache=False").replace("LANES = 16", f"LANES = {lanes}")
+    src = src.replace("LANES, _CACHE = _lanes_choice()", f"LANES, _CACHE = {lanes}, False")
     src = src.replace("if (_kernel.LANES", "if False and (_kernel.LANES")
+    src = src.replace("if (_kernel.TILE", "if False and (_kernel.TILE")
     src = src.replace("from . import _kernel\n", "")
+    src = src.replace("from ..errors import", "from jointride.errors import")
     mod = types.ModuleType(name or f"kernel_lanes_{lanes}")
     exec(compile(src, mod.__name__, "exec"), mod.__dict__)
     return mod
@@ -178,6 +205,79 @@ def peak_memory_mb(n: int, dx: float) -> dict[str, float]:
     return out
 
 
+def load() -> float:
+    """One-minute load average of the machine (``uptime``). [-]"""
+    return os.getloadavg()[0]
+
+
+def lane_row(n: int, dx: float, rep: int, threads: int) -> str:
+    """One row of the lane table, for the lanes of this process (``JOINTRIDE_E1926_LANES``).
+
+    Interleaved medians (wall clock) of the plain compiled sequential recursion
+    (``_abs_rate_sum_seq``), the chunked kernel alone (``abs_rate_sum``) and
+    ``jointride.iri`` (checks, initial state and kernel) on one ``n``-sample profile.
+    """
+    import jointride
+
+    y = long_profile(n, dx)
+    st, pr = transition_matrices(dx)
+    z0 = initial_state(y, dx)
+    prep = K._prepare(y, dx, st, pr, z0)
+    nint = n - prep[1]
+    ntask, w = K.plan_tasks(nint, st, threads)
+    seq = _kernel_jit._abs_rate_sum_seq
+    fns = {
+        "seq": lambda: seq(*prep),
+        "kernel": lambda: K.abs_rate_sum(y, dx, st, pr, z0, threads=threads, engine="jit"),
+        "iri": lambda: jointride.iri(y, dx),
+    }
+    want = seq(*prep)[0]
+    got = K.abs_rate_sum(y, dx, st, pr, z0, threads=threads, engine="jit")[0]
+    before = load()
+    med = interleaved(fns, rep)
+    after = load()
+    return (f"| {_kernel_jit.LANES} | {ntask} x {_kernel_jit.LANES} | "
+            f"{med['seq'] / med['iri']:.2f} | {med['seq'] / med['kernel']:.2f} | "
+            f"{med['iri'] / med['kernel']:.2f} | {nint / med['seq'] / 1e6:.0f} | "
+            f"{nint / med['iri'] / 1e6:.0f} | {abs(got / want - 1):.1e} | "
+            f"{before:.1f} / {after:.1f} |")
+
+
+def lane_table(lanes: list[int], n: int, dx: float, rep: int, max_load: float,
+               tries: int) -> None:
+    """The lane table: one fresh process per lane count (``JOINTRIDE_E1926_LANES``), each
+    timing the sequential recursion, the kernel and ``jointride.iri`` side by side; a row
+    measured above ``max_load`` is measured again (up to ``tries`` times, the lowest-load
+    one kept)."""
+    print(f"# E1926 lanes on this CPU: {n:,} samples at {dx} m, medians of {rep} "
+          f"interleaved runs\n")
+    print(cpu_line())
+    print(versions() + "\n")
+    print("| lanes | threads x lanes | iri x sequential | kernel x sequential | "
+          "iri / kernel | sequential M/s | iri M/s | rel. diff. | load before / after |")
+    print("|---:|---|---:|---:|---:|---:|---:|---:|---|")
+    for threads in sorted({1, numba.get_num_threads()}):
+        for lanes_n in lanes:
+            best = None
+            for _ in range(max(tries, 1)):
+                env = dict(os.environ, JOINTRIDE_E1926_LANES=str(lanes_n))
+                out = subprocess.run(
+                    [sys.executable, __file__, "--lane-row", "--samples", str(n),
+                     "--spacing", str(dx), "--repeat", str(rep), "--threads", str(threads)],
+                    capture_output=True, text=True, env=env, check=True,
+                ).stdout.strip().splitlines()[-1]
+                ld = float(out.rsplit("|", 2)[1].split("/")[1])
+                if best is None or ld < best[0]:
+                    best = (ld, out)
+                if ld <= max_load:
+                    break
+                time.sleep(20)
+            assert best is not None
+            print(best[1], flush=True)
+    print("\nRatios are wall-clock medians measured in the same process; "
+          "load = one-minute load average (uptime) before / after the row.")
+
+
 def main(argv=None) -> int:
     global _ran_parallel
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -189,7 +289,23 @@ def main(argv=None) -> int:
     ap.add_argument("--against", default="", metavar="REV",
                     help="also time the chunked kernel of this git revision, interleaved")
     ap.add_argument("--memory-only", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--lane-table", default="", metavar="LANES",
+                    help="e.g. 4,8,16: only the lane table (jointride.iri and the kernel "
+                         "against the sequential recursion, one process per lane count)")
+    ap.add_argument("--max-load", type=float, default=2.5,
+                    help="re-measure a lane-table row above this load average")
+    ap.add_argument("--tries", type=int, default=3, help="measurements per lane-table row")
+    ap.add_argument("--lane-row", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--threads", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.lane_row:
+        print(lane_row(args.samples, args.spacing, args.repeat,
+                       args.threads or numba.get_num_threads()))
+        return 0
+    if args.lane_table:
+        lane_table([int(v) for v in args.lane_table.split(",") if v.strip()], args.samples,
+                   args.spacing, args.repeat, args.max_load, args.tries)
+        return 0
     if args.memory_only:  # run in a fresh process so ru_maxrss is not already at its peak
         for name, mb in peak_memory_mb(10_000_000, args.spacing).items():
             print(f"| {name} | {mb:.1f} |")

@@ -62,8 +62,9 @@ from typing import Any
 
 import numpy as np
 
-#: Interleaved chunks per thread (SIMD lanes x independent chains). [-]
-LANES = 16
+# ``LANES``, the interleaved chunks per thread (SIMD lanes x independent chains), is
+# chosen for the host's vector width by :func:`jointride.standards._kernel_jit.host_lanes`
+# (environment ``JOINTRIDE_E1926_LANES`` overrides it) and read as ``_kernel.LANES``.
 #: Intervals per lane processed per tile (slope and rate buffers stay in L1). [-]
 TILE = 256
 #: Warm-up tolerance on ||ST^W||_2: one unit round-off of float64. [-]
@@ -99,6 +100,8 @@ def _jit() -> Any:
 
 def __getattr__(name: str) -> Any:
     # the compiled kernels stay reachable as ``_kernel._chunked`` etc.
+    if name == "LANES":
+        return _jit().LANES
     if name.startswith("_") and not name.startswith("__"):
         jit = _jit()
         if hasattr(jit, name):
@@ -530,7 +533,7 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, i
         import numba
 
         threads = numba.get_num_threads()
-    ntask = min(int(threads), n_intervals // (LANES * MIN_CHUNK_WARMUPS * w))
+    ntask = min(int(threads), n_intervals // (_jit().LANES * MIN_CHUNK_WARMUPS * w))
     return max(ntask, 0), w
 
 

@@ -3,13 +3,16 @@
 Kept apart from :mod:`jointride.standards._kernel` so that importing the library (and running
 small work on the exact numpy path) never imports numba.  Every kernel is compiled
 lazily, on its first call, for the argument types of that call only (no eager
-signatures), and cached on disk (``cache=True``): next to this file when the
-install is writable, else in numba's user cache directory (``NUMBA_CACHE_DIR`` or
-``~/.cache/numba``), so a read-only site-packages still gets a persistent cache.
+signatures), and cached on disk (unless the lane count is overridden, see
+:func:`_lanes_choice`): next to this file when the install is writable, else in
+numba's user cache directory (``NUMBA_CACHE_DIR`` or ``~/.cache/numba``), so a
+read-only site-packages still gets a persistent cache.
 The algorithms and their error analysis are described in :mod:`jointride.standards._kernel`.
 """
 
 from __future__ import annotations
+
+import os
 
 import numba
 import numpy as np
@@ -20,20 +23,90 @@ from numba.extending import intrinsic
 
 from . import _kernel
 
+#: Environment variable that overrides the lane count chosen for the host (benchmarks).
+LANES_ENV = "JOINTRIDE_E1926_LANES"
+#: Lane counts the kernels are built for: multiples of 4 (the 4 x 4 slope transposes). [-]
+LANE_CHOICES = (4, 8, 12, 16, 20, 24, 28, 32)
+
+
+def host_lanes(name: str, features: str) -> int:
+    """Interleaved lanes per thread for a CPU, from its LLVM name and feature string. [-]
+
+    The lane state is four vectors of ``LANES`` doubles carried in registers from step
+    to step, next to the slope, the running sum and the products being formed (the
+    20 coefficients are broadcast memory operands); it must fit the register file
+    without spills.  With AVX-512 (``+avx512f``: 32 zmm registers of 8 doubles) 16
+    lanes are 8 registers of state.  With 16 vector registers (AVX/AVX2: ymm of 4
+    doubles; SSE2: xmm of 2) 16 lanes are all 16 ymm registers of state, and 8 lanes
+    already spill state to the stack inside the step (seen in the generated code);
+    4 lanes (4 ymm of state) do not spill and were as fast as 8 and 16 on an AMD
+    EPYC (Zen 1, AVX2), whose 256-bit FMAs are two 128-bit halves (docs/performance.md).
+    The choice is a function of the CPU name and features only, which numba's disk
+    cache keys its machine code on, so a cached kernel always has the host's lanes.
+
+    Parameters
+    ----------
+    name : str
+        LLVM CPU name (``llvmlite.binding.get_host_cpu_name()``), e.g. ``"znver1"``.
+    features : str
+        LLVM feature string, ``"+avx2,-avx512f,..."``.
+
+    Returns
+    -------
+    int
+        Lane count. [-]
+    """
+    feats = set(features.split(","))
+    if "+avx512f" in feats:
+        return 16
+    return 4
+
+
+def _lanes_choice() -> tuple[int, bool]:
+    """The lane count of this process and whether its kernels may use the disk cache.
+
+    The host's count (:func:`host_lanes` of the CPU numba compiles for: ``NUMBA_CPU_NAME``
+    / ``NUMBA_CPU_FEATURES`` when set, else the host's) unless :data:`LANES_ENV` is set;
+    an override that differs from the host's count compiles uncached (the cache keys on
+    the CPU, not on this count).
+    """
+    from llvmlite import binding as llb
+    from numba.core import config
+
+    name = config.CPU_NAME or llb.get_host_cpu_name()
+    features = config.CPU_FEATURES
+    if features is None:
+        features = llb.get_host_cpu_features().flatten()
+    host = host_lanes(name, features)
+    raw = os.environ.get(LANES_ENV, "").strip()
+    if not raw:
+        return host, True
+    try:
+        lanes = int(raw)
+    except ValueError:
+        lanes = -1
+    if lanes not in LANE_CHOICES:
+        from ..errors import InputError
+
+        raise InputError(f"{LANES_ENV}={raw!r}: expected one of "
+                         f"{', '.join(map(str, LANE_CHOICES))} (lanes per thread)")
+    return lanes, lanes == host
+
+
 #: Compile-time constants of the kernels, written here because numba's disk cache
 #: tracks this file only; :mod:`jointride.standards._kernel` (which must not import numba)
-#: holds the same values, checked below.
-LANES = 16
+#: holds the same TILE and fastmath flags, checked below, and reads LANES from here.
+LANES, _CACHE = _lanes_choice()
 TILE = 256
 _FM = {"contract"}
-if (_kernel.LANES, _kernel.TILE, _kernel._FM) != (LANES, TILE, _FM):  # pragma: no cover
-    raise ImportError("jointride.standards._kernel and _kernel_jit disagree on LANES/TILE/fastmath")
+if (_kernel.TILE, _kernel._FM) != (TILE, _FM):  # pragma: no cover
+    raise ImportError("jointride.standards._kernel and _kernel_jit disagree on TILE/fastmath")
 
 
 # ---------------------------------------------------------------------------
 # sequential kernels: the straightforward recursion
 # ---------------------------------------------------------------------------
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=_CACHE, fastmath=False)
 def _abs_rate_sum_seq(y, k, dx, st, pr, z0):  # pragma: no cover - compiled
     n = y.shape[0] - k
     z1, z2, z3, z4 = z0[0], z0[1], z0[2], z0[3]
@@ -50,7 +123,7 @@ def _abs_rate_sum_seq(y, k, dx, st, pr, z0):  # pragma: no cover - compiled
     return total, n
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=_CACHE, fastmath=False)
 def _abs_rate_block_seq(y, k, dx, st, pr, z0, block, out):  # pragma: no cover - compiled
     n = y.shape[0] - k
     z1, z2, z3, z4 = z0[0], z0[1], z0[2], z0[3]
@@ -79,17 +152,17 @@ def _abs_rate_block_seq(y, k, dx, st, pr, z0, block, out):  # pragma: no cover -
 # ---------------------------------------------------------------------------
 # chunked kernels
 # ---------------------------------------------------------------------------
-# The lane recursion is written directly in LLVM IR (numba intrinsics) with the state of
-# all LANES lanes as four LLVM vector values <LANES x double>: SSA values carried by the
-# loop's phi nodes, which the register allocator keeps in vector registers (zmm on
-# AVX-512: two per state for LANES = 16), so the dependency chain of a step is the FMAs
-# alone, not a store and a reload through L1 as with lane arrays.  The arithmetic per
-# lane is that of the sequential kernel, operation for operation and in the same order
-# (fmul/fadd with the "contract" flag only, as ``fastmath={"contract"}``: fused
-# multiply-adds allowed, no reassociation).  The slopes of a tile are computed and
-# transposed to (TILE, LANES) by 4 x 4 register transposes (contiguous and 2-column
-# views by vector loads, other strides by scalar loads), the same subtraction and
-# product as the sequential kernel.
+# The lane recursion is written directly in LLVM IR (numba intrinsics) with the state
+# of all LANES lanes as four LLVM vector values <LANES x double>: SSA values carried
+# by the loop's phi nodes, which the register allocator keeps in vector registers (one
+# ymm per state for LANES = 4 on AVX2, two zmm for LANES = 16 on AVX-512: host_lanes),
+# so the dependency chain of a step is the FMAs alone, not a store and a reload
+# through L1 as with lane arrays.  The arithmetic per lane is that of the sequential
+# kernel, operation for operation and in the same order (fmul/fadd with the "contract"
+# flag only, as ``fastmath={"contract"}``: fused multiply-adds allowed, no
+# reassociation). The slopes of a tile are computed and transposed to (TILE, LANES) by
+# 4 x 4 register transposes (contiguous and 2-column views by vector loads, other
+# strides by scalar loads), the same subtraction and product as the sequential kernel.
 
 _F8 = ir.DoubleType()
 _I64 = ir.IntType(64)
@@ -395,7 +468,7 @@ def _rates_out(typingctx, rbuf, n4, out, b0, step):  # pragma: no cover - compil
     return types.void(rbuf, i8, out, i8, i8), _rates_out_codegen
 
 
-@numba.njit(cache=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, fastmath=_FM)
 def _lanes(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  # pragma: no cover
     """Run lanes ``g0 .. g0+LANES-1``; lane ``g`` simulates ``T`` intervals from ``g (T-W)``.
 
@@ -529,7 +602,7 @@ def _lanes(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  # pr
                 stash[g, 1] += sacc[j]
 
 
-@numba.njit(cache=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, fastmath=_FM)
 def _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc):  # pragma: no cover
     """After the lanes: lane sums, shared blocks merged serially, the tail; total [m/m]."""
     n = y.shape[0] - k
@@ -561,7 +634,7 @@ def _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc):  
     return total
 
 
-@numba.njit(cache=True, parallel=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, parallel=True, fastmath=_FM)
 def _chunked(y, k, dx, st, pr, z0, ntask, W, block, out):  # pragma: no cover - compiled
     """Chunked recursion over ``ntask * LANES`` lanes; returns the total sum [m/m]."""
     n = y.shape[0] - k
@@ -576,7 +649,7 @@ def _chunked(y, k, dx, st, pr, z0, ntask, W, block, out):  # pragma: no cover - 
     return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
 
 
-@numba.njit(cache=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, fastmath=_FM)
 def _chunked_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - compiled
     """``_chunked`` with one lane group, in the calling thread (no thread-pool dispatch:
     on a busy machine waking the pool cost ~20 ms a call); the same numbers."""
@@ -612,7 +685,7 @@ def _chunked_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - com
 # most one rounding of ``r``, i.e. ~1e-16 relative in the jerk.
 
 
-@numba.njit(cache=True, fastmath=False, inline="always")
+@numba.njit(cache=_CACHE, fastmath=False, inline="always")
 def _jerk_step(z, i, dt, phi, f0, f1, c, d, e, x1, x2, x3, x4):  # pragma: no cover - compiled
     """One step of ``ride._jerk_loop`` (same operations, same order): jp, jm, new state."""
     zi = z[i]
@@ -626,7 +699,7 @@ def _jerk_step(z, i, dt, phi, f0, f1, c, d, e, x1, x2, x3, x4):  # pragma: no co
     return jp, jm, a, b, g, h
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=_CACHE, fastmath=False)
 def _jerk_sq_seq(z, dt, phi, f0, f1, c, d, e, x0, start):  # pragma: no cover - compiled
     """Sequential: same arithmetic as ``ride._jerk_loop``, no history kept."""
     x1, x2, x3, x4 = x0[0], x0[1], x0[2], x0[3]
@@ -644,7 +717,7 @@ def _jerk_sq_seq(z, dt, phi, f0, f1, c, d, e, x0, start):  # pragma: no cover - 
     return 0.5 * (total + part)
 
 
-@numba.njit(cache=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, fastmath=_FM)
 def _jerk_lanes(
     z, dt, phi, f0, f1, c, d, e, x0, gam, start, g0, T, W, zend, acc
 ):  # pragma: no cover - compiled
@@ -768,7 +841,7 @@ def _jerk_lanes(
         acc[g] = sacc[j]
 
 
-@numba.njit(cache=True, parallel=True, fastmath=_FM)
+@numba.njit(cache=_CACHE, parallel=True, fastmath=_FM)
 def _jerk_chunked(z, dt, phi, f0, f1, c, d, e, x0, gam, start, ntask, W):  # pragma: no cover
     """Chunked jerk simulation over ``ntask * LANES`` lanes; sum of 0.5 (jp^2 + jm^2)."""
     n = z.shape[0] - 1
@@ -794,7 +867,7 @@ def _jerk_chunked(z, dt, phi, f0, f1, c, d, e, x0, gam, start, ntask, W):  # pra
 # ---------------------------------------------------------------------------
 # the jerk history of ride.jerk_history (one value per interval, kept)
 # ---------------------------------------------------------------------------
-@numba.njit(cache=True)
+@numba.njit(cache=_CACHE)
 def _jerk_loop(z, dt, phi, f0, f1, c, d, e, x0, jp, jm):  # pragma: no cover - compiled
     x = x0.copy()
     xn = np.empty(4)
