@@ -219,6 +219,7 @@ def lane_row(n: int, dx: float, rep: int, threads: int) -> str:
     """
     import jointride
 
+    numba.set_num_threads(threads)  # jointride.iri uses them all
     y = long_profile(n, dx)
     st, pr = transition_matrices(dx)
     z0 = initial_state(y, dx)
