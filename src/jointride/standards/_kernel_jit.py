@@ -69,6 +69,18 @@ def _lanes_choice() -> tuple[int, bool]:
     / ``NUMBA_CPU_FEATURES`` when set, else the host's) unless :data:`LANES_ENV` is set;
     an override that differs from the host's count compiles uncached (the cache keys on
     the CPU, not on this count).
+
+    Returns
+    -------
+    lanes : int
+        Lanes per thread. [-]
+    cached : bool
+        Whether the kernels may be cached on disk.
+
+    Raises
+    ------
+    InputError
+        For an override that is not one of :data:`LANE_CHOICES`.
     """
     from llvmlite import binding as llb
     from numba.core import config

@@ -27,6 +27,7 @@ numba on first use only).  Compiling everything ahead of a batch is
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
@@ -39,6 +40,7 @@ from ..checks import (
 from ..errors import InputError
 from ._kernel import _linear_states as linear_states  # noqa: F401  (exact blocked states)
 from ._kernel import (  # noqa: F401  (the public door to the kernels, module notes)
+    _use_jit,
     abs_rate_block_sums,
     abs_rate_sum,
     announce_compile,
@@ -480,11 +482,55 @@ def iri(
     >>> round(iri(np.where(x > 50.0, 0.01, 0.0), 0.025), 2)
     0.34
     """
-    y, dx = check_profile(elevation, spacing)
+    y, dx, fused = _iri_input(elevation, spacing)
     st, pr = transition_matrices(dx, vehicle, speed)
-    z0 = initial_state(y, dx, vehicle, _check_init(init))
+    with np.errstate(invalid="ignore", over="ignore"):  # unchecked samples: NaN passes on
+        z0 = initial_state(y, dx, vehicle, _check_init(init))
     total, count = abs_rate_sum(y, dx, st, pr, z0)
+    if fused and not math.isfinite(total):
+        check_profile(elevation, spacing)  # raises at the first refused sample
     return 1000.0 * total / count
+
+
+def _iri_input(elevation: ArrayLike, spacing: float) -> tuple[NDArray, float, bool]:
+    """The profile of :func:`iri` and whether its value checks are fused into the kernel.
+
+    A 1-D float64 ``numpy.ndarray`` long enough for the compiled kernel
+    (:func:`jointride.standards._kernel._use_jit`) is not scanned before the pass: a NaN
+    or an infinite sample makes the slope of every interval it enters non-finite
+    (each sample enters at least one counted interval when the profile is longer than
+    two bases), the Golden Car's state then stays non-finite, and ``|z1 - z3| >= 0``
+    sums to ``inf`` or NaN (IEEE 754 arithmetic, no fast-math flags in the kernels:
+    NaN and infinity propagate, ``0 * inf`` is NaN).  So a finite total proves every
+    sample finite, and a non-finite one sends the profile to :func:`check_profile`,
+    which names the first refused sample as for any other input (a finite profile
+    whose sum overflows passes it and gives ``inf``, as before).  Other inputs are
+    checked first by :func:`check_profile`.
+
+    Parameters
+    ----------
+    elevation : array_like
+        Profile elevations. [m]
+    spacing : float
+        Sample interval. [m]
+
+    Returns
+    -------
+    elevation : ndarray
+        The elevations. [m]
+    spacing : float
+        The sample interval. [m]
+    fused : bool
+        True when the value checks are left to the kernel's total.
+    """
+    if type(elevation) is np.ndarray and elevation.ndim == 1 and elevation.dtype == np.float64:
+        dx = check_spacing(spacing)
+        k = base_samples(dx)
+        n = elevation.shape[0] - k
+        if n >= k and _use_jit(n, "auto"):
+            return elevation, dx, True
+    y, dx = check_profile(elevation, spacing)
+    return y, dx, False
 
 
 GOLDEN_CAR = PRESETS["golden-car"]
