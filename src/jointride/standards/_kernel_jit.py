@@ -85,8 +85,8 @@ def _lanes_choice() -> tuple[int, bool]:
     from llvmlite import binding as llb
     from numba.core import config
 
-    name = config.CPU_NAME or llb.get_host_cpu_name()
-    features = config.CPU_FEATURES
+    name = getattr(config, "CPU_NAME", None) or llb.get_host_cpu_name()
+    features = getattr(config, "CPU_FEATURES", None)
     if features is None:
         features = llb.get_host_cpu_features().flatten()
     host = host_lanes(name, features)
