@@ -118,3 +118,27 @@ def test_fused_checks_name_the_first_bad_sample(value, message):
             bad[p] = value
         with pytest.raises(InputError, match=rf"elevation\[{p}\]=.*{message}"):
             iri(bad, dx)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_chunked_jerk_kernel_with_its_own_lanes(threads):
+    """The jerk kernel keeps ``JERK_LANES`` (16) lanes whatever the E1926 count: its
+    chunked path runs and gives the sequential kernel's sum to 1e-9 relative."""
+    from jointride.profiles.jerk import _jerk_setup
+
+    dx = 0.025
+    jit = K._jit()
+    y = random_profile(10, dx, GD0, rng=3)
+    model = _jerk_setup(y, dx, 80.0 / 3.6, "liu-wang")
+    phi = model[2]
+    w = K.warmup_samples(phi)
+    n = threads * jit.JERK_LANES * K.MIN_CHUNK_WARMUPS * w + 14
+    y = random_profile(n, dx, GD0, rng=4)
+    model = _jerk_setup(y, dx, 80.0 / 3.6, "liu-wang")
+    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES)[0] == threads
+    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES + 1)[0] < threads
+    got, cnt = K.jerk_square_sum(*model, start=7, threads=threads, engine="jit")
+    want, cnt2 = K.jerk_square_sum(*model, start=7, fast=False, engine="jit")
+    assert cnt == cnt2 == n - 1 - 7
+    assert got == pytest.approx(want, rel=1e-9, abs=0.0)
+    assert got != want  # a different summation: the chunked path ran

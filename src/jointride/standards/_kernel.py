@@ -506,7 +506,8 @@ def warmup_samples(st, tol: float = WARMUP_TOL) -> int:
     return _warmup_cached(st.tobytes(), float(tol))
 
 
-def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, int]:
+def plan_tasks(n_intervals: int, st, threads: int | None = None,
+               lanes: int | None = None) -> tuple[int, int]:
     """Number of lane groups (threads) and warm-up for the fast path; ``(0, W)`` = sequential.
 
     The fast path needs every one of the ``ntask * LANES`` chunks to be at least
@@ -520,6 +521,9 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, i
         State transition matrix of one interval.
     threads : int, optional
         Lane groups wanted; default ``numba.get_num_threads()``.
+    lanes : int, optional
+        Lanes per group; default ``LANES`` (the E1926 kernel's; the jerk kernel passes
+        ``JERK_LANES``).
 
     Returns
     -------
@@ -533,7 +537,8 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None) -> tuple[int, i
         import numba
 
         threads = numba.get_num_threads()
-    ntask = min(int(threads), n_intervals // (_jit().LANES * MIN_CHUNK_WARMUPS * w))
+    per = _jit().LANES if lanes is None else int(lanes)
+    ntask = min(int(threads), n_intervals // (per * MIN_CHUNK_WARMUPS * w))
     return max(ntask, 0), w
 
 
@@ -766,7 +771,7 @@ def jerk_square_sum(
         Lane groups for the fast path; default ``numba.get_num_threads()``.
     fast : bool
         ``False`` forces the sequential kernel.  The fast path is used when each of the
-        ``threads x LANES`` chunks covers ``MIN_CHUNK_WARMUPS`` warm-ups of ``PHI``.
+        ``threads x JERK_LANES`` chunks covers ``MIN_CHUNK_WARMUPS`` warm-ups of ``PHI``.
     engine : {"auto", "jit", "numpy"}
         As :func:`abs_rate_sum`.
 
@@ -792,7 +797,8 @@ def jerk_square_sum(
     if not _use_jit(n, engine, lambda: (_jit()._jerk_sq_seq, (*args, start))):
         return _jerk_sq_numpy(*args, start), count
     jit = _jit()
-    ntask, w = plan_tasks(n, phi, threads) if fast and count > 0 else (0, 0)
+    ntask, w = (plan_tasks(n, phi, threads, _jit().JERK_LANES) if fast and count > 0
+                else (0, 0))
     if ntask == 0:
         announce_compile(jit._jerk_sq_seq, "jerk", (*args, start))
         return jit._jerk_sq_seq(*args, start), count

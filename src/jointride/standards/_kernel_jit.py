@@ -109,6 +109,9 @@ def _lanes_choice() -> tuple[int, bool]:
 #: tracks this file only; :mod:`jointride.standards._kernel` (which must not import numba)
 #: holds the same TILE and fastmath flags, checked below, and reads LANES from here.
 LANES, _CACHE = _lanes_choice()
+#: Lanes per thread of the chunked jerk kernel (lane arrays, vectorised by LLVM): 16
+#: on every CPU (4 ran at 0.65x the speed of 16 on an AMD EPYC, AVX2). [-]
+JERK_LANES = 16
 TILE = 256
 _FM = {"contract"}
 if (_kernel.TILE, _kernel._FM) != (TILE, _FM):  # pragma: no cover
@@ -733,7 +736,7 @@ def _jerk_sq_seq(z, dt, phi, f0, f1, c, d, e, x0, start):  # pragma: no cover - 
 def _jerk_lanes(
     z, dt, phi, f0, f1, c, d, e, x0, gam, start, g0, T, W, zend, acc
 ):  # pragma: no cover - compiled
-    """Run lanes ``g0 .. g0+LANES-1``; lane ``g`` simulates ``T`` steps from ``g (T-W)``.
+    """Run lanes ``g0 .. g0+JERK_LANES-1``; lane ``g`` simulates ``T`` steps from ``g (T-W)``.
 
     Lane ``g`` counts its local steps from ``max(W if g else 0, start - g (T-W))``;
     ``acc[g]`` gets its sum of ``jp^2 + jm^2`` (partial sums per tile, then per lane),
@@ -748,18 +751,18 @@ def _jerk_lanes(
     c0, c1, c2, c3 = c[0], c[1], c[2], c[3]
     step = T - W
     idt = 1.0 / dt
-    zbuf = np.empty((TILE + 1, LANES))
-    rbuf = np.empty((TILE, LANES))
-    mbuf = np.empty((TILE, LANES))
-    x1 = np.empty(LANES)
-    x2 = np.empty(LANES)
-    x3 = np.empty(LANES)
-    x4 = np.empty(LANES)
-    sacc = np.zeros(LANES)
-    tacc = np.zeros(LANES)
-    cx = np.empty(LANES)  # C x + D z at the start of the step (jp without E r)
-    ls = np.empty(LANES, dtype=np.int64)  # first counted local step
-    for j in range(LANES):
+    zbuf = np.empty((TILE + 1, JERK_LANES))
+    rbuf = np.empty((TILE, JERK_LANES))
+    mbuf = np.empty((TILE, JERK_LANES))
+    x1 = np.empty(JERK_LANES)
+    x2 = np.empty(JERK_LANES)
+    x3 = np.empty(JERK_LANES)
+    x4 = np.empty(JERK_LANES)
+    sacc = np.zeros(JERK_LANES)
+    tacc = np.zeros(JERK_LANES)
+    cx = np.empty(JERK_LANES)  # C x + D z at the start of the step (jp without E r)
+    ls = np.empty(JERK_LANES, dtype=np.int64)  # first counted local step
+    for j in range(JERK_LANES):
         g = g0 + j
         q = g * step
         if g == 0:
@@ -780,7 +783,7 @@ def _jerk_lanes(
         ls[j] = max(own, start - q)
     for t0 in range(0, T, TILE):
         tl = min(TILE, T - t0)
-        for j in range(LANES):
+        for j in range(JERK_LANES):
             base = (g0 + j) * step + t0
             for t in range(tl):
                 zi = z[base + t]
@@ -788,17 +791,17 @@ def _jerk_lanes(
                 rbuf[t, j] = (z[base + t + 1] - zi) * idt
             zbuf[tl, j] = z[base + tl]
         masked = False
-        for j in range(LANES):
+        for j in range(JERK_LANES):
             if ls[j] > t0:
                 masked = True
         tacc[:] = 0.0
         if masked:
             # warm-up / skipped steps: weight 0 before a lane's first counted step
-            for j in range(LANES):
+            for j in range(JERK_LANES):
                 for t in range(tl):
                     mbuf[t, j] = 1.0 if t0 + t >= ls[j] else 0.0
             for t in range(tl):
-                for j in range(LANES):
+                for j in range(JERK_LANES):
                     a = x1[j]
                     b = x2[j]
                     g_ = x3[j]
@@ -821,7 +824,7 @@ def _jerk_lanes(
                     tacc[j] += mbuf[t, j] * (jp * jp + jm * jm)
         else:
             for t in range(tl):
-                for j in range(LANES):
+                for j in range(JERK_LANES):
                     a = x1[j]
                     b = x2[j]
                     g_ = x3[j]
@@ -842,9 +845,9 @@ def _jerk_lanes(
                     x4[j] = nd
                     cx[j] = cn
                     tacc[j] += jp * jp + jm * jm
-        for j in range(LANES):
+        for j in range(JERK_LANES):
             sacc[j] += tacc[j]
-    for j in range(LANES):
+    for j in range(JERK_LANES):
         g = g0 + j
         zend[g, 0] = x1[j]
         zend[g, 1] = x2[j]
@@ -855,14 +858,14 @@ def _jerk_lanes(
 
 @numba.njit(cache=_CACHE, parallel=True, fastmath=_FM)
 def _jerk_chunked(z, dt, phi, f0, f1, c, d, e, x0, gam, start, ntask, W):  # pragma: no cover
-    """Chunked jerk simulation over ``ntask * LANES`` lanes; sum of 0.5 (jp^2 + jm^2)."""
+    """Chunked jerk simulation over ``ntask * JERK_LANES`` lanes; sum of 0.5 (jp^2 + jm^2)."""
     n = z.shape[0] - 1
-    G = ntask * LANES
+    G = ntask * JERK_LANES
     T = (n + (G - 1) * W) // G
     zend = np.empty((G, 4))
     acc = np.zeros(G)
     for task in prange(ntask):
-        _jerk_lanes(z, dt, phi, f0, f1, c, d, e, x0, gam, start, task * LANES, T, W, zend, acc)
+        _jerk_lanes(z, dt, phi, f0, f1, c, d, e, x0, gam, start, task * JERK_LANES, T, W, zend, acc)
     total = 0.0
     for g in range(G):
         total += acc[g]
