@@ -452,11 +452,12 @@ def test_jerk_psi_fast_path_equals_history(monkeypatch, vehicle: str) -> None:
 
     monkeypatch.setattr(_kernel, "MIN_CHUNK_WARMUPS", 1)  # chunked on a short profile
     dx = 0.1
-    y = rough_profile(2 * _kernel.LANES * 3600, dx, seed=9)
+    lanes = _kernel._jit().JERK_LANES  # the jerk kernel's own lane count (not the host's IRI one)
+    y = rough_profile(2 * lanes * 3600, dx, seed=9)
     y_env = tire_envelope(y, dx)
     hist = jerk.jerk_history(y_env, dx, vehicle=vehicle)
     phi = jerk._jerk_setup(y_env, dx, jerk.PSI_SPEED, vehicle)[2]
-    assert _kernel.plan_tasks(len(y) - 1, phi, 2)[0] == 2
+    assert _kernel.plan_tasks(len(y) - 1, phi, 2, lanes)[0] == 2
     for skip in (0.0, 2.0, 300.0):
         want = hist.mean_square(skip)
         got = jerk._jerk_mean_square(y_env, dx, vehicle=vehicle, skip_time=skip, threads=2)
