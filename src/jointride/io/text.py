@@ -1179,6 +1179,8 @@ def read_text(
         station to the last; instead of refusing them.
         ``metadata["resampled"]`` records the method, the source stations and
         their largest interval. Needs a distance column.
+    _decimal : bool
+        Internal: look for decimal commas (False on the second read of such a file).
 
     Returns
     -------
