@@ -32,13 +32,14 @@ def test_the_public_modules_that_have_examples():
     # grows with the docs; each listed module has at least one runnable example
     have = {name for name in MODULES if any(t.examples for t in examples(name))}
     assert {"jointride.units", "jointride.model.indices", "jointride.model.random_faults",
-            "jointride.model.smoothing", "jointride.model.joints", "jointride.model.vehicle",
-            "jointride.standards.e1926", "jointride.profiles.dropouts",
+            "jointride.model.smoothing", "jointride.model.joints",
+            "jointride.standards.quarter_car", "jointride.standards.e1926",
+            "jointride.profiles.dropouts",
             "jointride.profiles.segments", "jointride.plotting.joints",
             "jointride.model.spectra", "jointride.checks", "jointride.atomic",
             "jointride.profile", "jointride.io", "jointride.io.text", "jointride.io.header",
             "jointride.io.units", "jointride.batch", "jointride.demo",
-            "jointride.profiles.jerk", "jointride.profiles.reports", "jointride.profiles.quality",
+            "jointride.profiles.jerk", "jointride.profiles.channels", "jointride.profiles.quality",
             "jointride.profiles.survey", "jointride.profiles.sections",
             "jointride.profiles.synthetic", "jointride.profiles.psd",
             "jointride.profiles.straightedge", "jointride.profiles.profilograph",
@@ -48,5 +49,6 @@ def test_the_public_modules_that_have_examples():
             "jointride.profiles.faults", "jointride.model.tire", "jointride.model.geometry",
             "jointride.model.roughness", "jointride.model.baseroad",
             "jointride.model.calibration", "jointride.model.sweeps",
-            "jointride.cli.options", "jointride.export", "jointride.export.xlsx",
+            "jointride.errors", "jointride.model.records", "jointride.model.response",
+            "jointride.profiles.records", "jointride.export", "jointride.export.xlsx",
             "jointride.export.pdf", "jointride.plotting.reports"} <= have
