@@ -26,3 +26,12 @@ def test_readers_and_report_do_not_import_pandas():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_command_line_start_does_not_import_scipy():
+    """The command line's start-up (docs/performance.md) loads no scipy (~1 s): the model's
+    records import the base road (scipy.special) only when a call needs it."""
+    code = "import sys, jointride.cli; print('scipy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"

@@ -25,14 +25,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..checks import RANGES, check_range
 from ..errors import InputError
 from ..units import document, parse_number, parse_quantity, to_us
-from .baseroad import BaseRoad
 from .geometry import JointGeometry
 from .indices import BETA, SIGMA_J0, sigma_j_from_psi
 from .tire import (
@@ -43,6 +42,9 @@ from .tire import (
     tire_inputs,
 )
 from .vehicle import QuarterCar
+
+if TYPE_CHECKING:  # scipy.special loads with the base road; only a call needs it
+    from .baseroad import BaseRoad
 
 #: Speed of jerk and PSI and of IRI (ASTM E1926 clause 3.1.4: 80 km/h). [m/s]
 DEFAULT_SPEED = 80.0 / 3.6
@@ -267,7 +269,7 @@ def base_road_of(spec: str | float | BaseRoad, field: str = "base_road") -> Base
     >>> base_road_of("1.0m/km").label
     'IRI 1 m/km'
     """
-    from .baseroad import base_road
+    from .baseroad import BaseRoad, base_road
 
     if isinstance(spec, BaseRoad):
         return spec
