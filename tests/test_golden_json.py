@@ -10,8 +10,9 @@ Regenerate after an intended change of output with::
 
     JOINTRIDE_REGEN_GOLDEN=1 python -m pytest tests/test_golden_json.py
 
-(``REGENERATE`` below lists the cases whose output is expected to change on purpose;
-with ``JOINTRIDE_REGEN_GOLDEN=faults`` only those are rewritten.)
+(``FAULT_DETECTOR_CASES`` below lists the cases that run the fault detector, whose
+output changes on purpose; with ``JOINTRIDE_REGEN_GOLDEN=faults`` only those are
+rewritten.)
 """
 
 from __future__ import annotations
@@ -74,7 +75,7 @@ CASES: dict[str, list[str]] = {
 
 #: The cases whose output changes on purpose when the fault detector changes
 #: (regenerate them with ``JOINTRIDE_REGEN_GOLDEN=faults``).
-REGENERATE = ["faults", "faults-sections", "faults-no-model-us", "grind-faults"]
+FAULT_DETECTOR_CASES = ["faults", "faults-sections", "faults-no-model-us", "grind-faults"]
 
 
 def normalise(text: str) -> str:
@@ -97,7 +98,7 @@ def test_golden_json(name: str) -> None:
     path = GOLDEN / f"{name}.json"
     text = run(CASES[name])
     regen = os.environ.get("JOINTRIDE_REGEN_GOLDEN", "")
-    if regen == "1" or (regen == "faults" and name in REGENERATE) or not path.exists():
+    if regen == "1" or (regen == "faults" and name in FAULT_DETECTOR_CASES) or not path.exists():
         if not regen:
             pytest.fail(f"no golden output {path.name}: record it with JOINTRIDE_REGEN_GOLDEN=1")
         path.write_text(text, encoding="utf-8")
@@ -105,4 +106,4 @@ def test_golden_json(name: str) -> None:
 
 
 def test_regenerate_names_cases() -> None:
-    assert set(REGENERATE) <= set(CASES)
+    assert set(FAULT_DETECTOR_CASES) <= set(CASES)
