@@ -3,6 +3,9 @@
 * :func:`synthetic_jointed_profile`: a jointed concrete pavement (slabs, faults,
   joint grooves, curl/warp, optional transition width of each step) on ISO 8608
   or heavy-tailed roughness;
+* :func:`synthetic_layout_profile`: two wheel paths of a jointed pavement of any
+  joint layout (repeating patterns of unequal slabs, sections of different
+  layouts, saw-cut jitter, skewed joints, faulted mid-slab cracks, curl);
 * :func:`heavy_tailed_roughness`: a random walk with Student-t increments (the
   white-slope model of ISO 8608 waviness 2, with the isolated large slope
   changes that real texture, cracks and spalls produce);
