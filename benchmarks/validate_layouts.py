@@ -232,9 +232,25 @@ def row(cond: Condition, sc: Score) -> str:
             f"{sc.sections_without} | {sc.seconds:.1f} |")
 
 
+@dataclass
+class Oracle:
+    """The ground truth dressed as a survey (``--oracle``: checks the scoring itself)."""
+
+    joints: np.ndarray
+    faults: np.ndarray
+    flags: list[str]
+
+
+def oracle(syn: Any) -> dict[str, Any]:
+    """One :class:`Oracle` per wheel path of a synthetic layout."""
+    return {name: Oracle(syn.joints[k], syn.faults[k],
+                         ["crack" if c == "crack" else "ok" for c in syn.kinds[k]])
+            for k, name in enumerate(syn.channels)}
+
+
 def run_layout(key: str, conditions: tuple[Condition, ...], seeds: int,
                survey: Callable[[dict[str, np.ndarray], float], dict[str, Any]],
-               layout_no: int) -> None:
+               layout_no: int, *, truth: bool = False) -> None:
     title, kwargs = LAYOUTS[key]
     print(f"\n### {title} (`{key}`)\n")
     print(HEADER)
@@ -248,7 +264,7 @@ def run_layout(key: str, conditions: tuple[Condition, ...], seeds: int,
                                            transition_width=cond.transition, rng=seed, **kwargs)
             paths = {name: syn.elevation[k] for k, name in enumerate(syn.channels)}
             t0 = time.perf_counter()
-            surveys = survey(paths, cond.dx)
+            surveys = oracle(syn) if truth else survey(paths, cond.dx)
             sc.seconds += time.perf_counter() - t0
             score_cell(syn, surveys, cond.dx, sc)
         print(row(cond, sc), flush=True)
@@ -299,6 +315,8 @@ def main(argv: list[str] | None = None) -> None:
                     help="4 conditions per layout, 2 joint-free cases (1-2 min)")
     ap.add_argument("--seeds", type=int, default=None,
                     help="profiles of 1 mi per cell (default 2, with --quick 1)")
+    ap.add_argument("--oracle", action="store_true",
+                    help="score the ground truth itself (expect 100 %%, 0 false, errors 0)")
     ap.add_argument("--layout", action="append", choices=sorted(LAYOUTS),
                     help="run only this layout (repeatable)")
     args = ap.parse_args(argv)
@@ -309,18 +327,19 @@ def main(argv: list[str] | None = None) -> None:
     import scipy
 
     name, survey = surveyor()
+    detector = "ground truth (--oracle)" if args.oracle else name
     t0 = time.perf_counter()
     warm = synthetic_layout_profile(200.0, 0.025, rng=0)  # first-call costs out of the timings
     survey({n: warm.elevation[k] for k, n in enumerate(warm.channels)}, 0.025)
     print(f"CPU: {cpu_model()}; Python {platform.python_version()}, numpy {np.__version__}, "
-          f"scipy {scipy.__version__}, jointride {jointride.__version__}; detector: {name}; "
+          f"scipy {scipy.__version__}, jointride {jointride.__version__}; detector: {detector}; "
           f"grid: {'quick' if args.quick else 'full'}, {args.seeds} profile(s) of 1 mi per cell")
     conditions = QUICK_CONDITIONS if args.quick else FULL_CONDITIONS
     for no, key in enumerate(LAYOUTS):
         if args.layout and key not in args.layout:
             continue
-        run_layout(key, conditions, args.seeds, survey, no)
-    if not args.layout:
+        run_layout(key, conditions, args.seeds, survey, no, truth=args.oracle)
+    if not args.layout and not args.oracle:
         run_joint_free(JOINT_FREE_QUICK if args.quick else JOINT_FREE_FULL, args.seeds, survey)
     print(f"\nrun time {time.perf_counter() - t0:.0f} s")
 
