@@ -304,3 +304,24 @@ def test_grooves_below_the_lower_slab_end():
         near = np.abs(x - xj) < 0.01
         assert near.sum() in (1, 2)
         assert np.allclose(y[near], min(level[j], level[j + 1]) - 0.003, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=20, deadline=None)
+@given(pattern=st.lists(st.floats(3.0, 13.0), min_size=1, max_size=4),
+       jitter=st.floats(0.0, 1.0), skew=st.floats(-0.5, 0.5), crack_rate=st.floats(0.0, 1.0),
+       tw=st.sampled_from([0.0, 0.05, 0.1]), seed=st.integers(0, 2**31))
+def test_layout_invariants(pattern, jitter, skew, crack_rate, tw, seed):
+    # any layout: the drop end to end is the sum of the faults (rigid slabs), the cuts stay
+    # within the jitter of the nominal grid, the right path is offset by skew x track exactly
+    s = synthetic_layout_profile(120.0, 0.05, pattern=pattern, jitter=jitter * min(pattern) / 2.01,
+                                 skew=skew, crack_rate=crack_rate, transition_width=tw,
+                                 rng=seed, **BARE)
+    jit = s.layout["jitter_m"]
+    for k in (0, 1):
+        y = s.elevation[k]
+        assert y[0] - y[-1] == pytest.approx(float(np.sum(s.faults[k])), abs=1e-12)
+        j = s.kinds[k] == "joint"
+        shift = s.layout["skew_offset_m"] if k == 1 else 0.0
+        dev = s.joints[k][j] - shift - s.nominal[s.layout["nominal_index"][k][j]]
+        assert np.all(np.abs(dev) <= jit + 1e-12)
+    assert s.layout["skew_offset_m"] == pytest.approx(skew * 1.8, abs=1e-15)
