@@ -33,6 +33,7 @@ from .layout import (
     _grid_residual,
     _on_grid,
     _spacing_tolerance,
+    distances_near,
     estimate_slab_length,
     periodicity,
 )
@@ -576,13 +577,7 @@ def _period_tolerance(positions: NDArray, period: float, dx: float) -> float:
     false candidates, spread over the whole neighbourhood, would widen it).
     """
     p = np.sort(positions)
-    dd = []
-    for k in range(1, p.size):
-        d = p[k:] - p[:-k]
-        if d.size == 0 or d.min() > 1.15 * period:
-            break
-        dd.append(d[np.abs(d - period) <= 0.15 * period])
-    r = np.concatenate(dd) - period if dd else np.zeros(0)
+    r = distances_near(p, period) - period
     r = r[np.abs(r) <= 0.5]  # the peak about the period, not the chance pairs beside it
     if r.size < 5:
         return 0.5

@@ -84,6 +84,33 @@ def _pulse_autocorrelation(idx: NDArray, wts: NDArray, n: int, sd: float, lag_lo
     return np.asarray(full - e_left - e_right)
 
 
+def distances_near(positions: NDArray, period: float, frac: float = 0.15) -> NDArray:
+    """Distances between any two sorted positions within ``frac`` of ``period``. [m]
+
+    Parameters
+    ----------
+    positions : ndarray
+        Positions, ascending. [m]
+    period : float
+        The distance sought. [m]
+    frac : float
+        Half-width of the window about it, as a fraction of it. [-]
+
+    Returns
+    -------
+    ndarray
+        The distances, by neighbour offset. [m]
+    """
+    p = np.asarray(positions, dtype=float)
+    dd = []
+    for k in range(1, p.size):
+        dk = p[k:] - p[:-k]
+        if dk.size == 0 or dk.min() > (1 + frac) * period:
+            break
+        dd.append(dk[np.abs(dk - period) <= frac * period])
+    return np.concatenate(dd) if dd else np.zeros(0)
+
+
 def estimate_slab_length(
     positions: ArrayLike,
     *,
@@ -211,13 +238,7 @@ def estimate_slab_length(
         est /= best_k
     if refine_pairs:
         # a repeating pattern: the distances from each joint to the joints about one period on
-        dd = []
-        for k in range(1, p.size):
-            dk = p[k:] - p[:-k]
-            if dk.size == 0 or dk.min() > 1.15 * est:
-                break
-            dd.append(dk[np.abs(dk - est) <= 0.15 * est])
-        near = np.concatenate(dd) if dd else np.zeros(0)
+        near = distances_near(p, est)
         return float(np.median(near)) if near.size >= 3 else None
     d = np.diff(p)
     mult = np.round(d / est)
