@@ -50,3 +50,44 @@ def test_zero_contact_is_identity_and_errors():
         tire_envelope(y, 0.01, -1.0)
     with pytest.raises(InputError, match="spacing"):
         tire_envelope(y, 0.0)
+
+
+# --- the numpy envelope against scipy.ndimage (an independent implementation) ------------
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from jointride.model.tire import moving_average, rolling_wheel  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(1, 3000), half=st.integers(0, 12), size=st.integers(1, 40),
+       seed=st.integers(0, 2**32 - 1))
+def test_envelope_steps_equal_scipy_ndimage(n, half, size, seed):
+    import scipy.ndimage as nd
+
+    rng = np.random.default_rng(seed)
+    y = np.cumsum(rng.normal(size=n)) * 1e-3 + rng.normal() * 10.0  # a profile off the datum
+    drop = rng.random(2 * half + 1) * 1e-3
+    drop = (drop + drop[::-1]) / 2  # a wheel rim is symmetric
+    # a dilation is additions and comparisons only: the same bits
+    np.testing.assert_array_equal(rolling_wheel(y, drop),
+                                  nd.grey_dilation(y, structure=-drop, mode="nearest"))
+    # the running sum has scipy 1.17's operation order (equal bits there); another order
+    # would differ by the running sum's rounding, at most ~n eps max|y| (moving_average)
+    ours = moving_average(y, size)
+    ref = nd.uniform_filter1d(y, size=size, mode="nearest")
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=4 * n * np.finfo(float).eps * np.abs(y).max())
+
+
+def test_envelope_marks_only_the_windows_that_reach_a_dropout():
+    dx, wc = 0.025, 0.15
+    y = np.sin(np.arange(400) * 0.05) * 1e-3
+    y[100] = np.nan
+    e = tire_envelope(y, dx, wc)
+    bad = np.flatnonzero(np.isnan(e))
+    # wheel span +-6 samples (150 mm / 25 mm), then a 6-sample average (3 back, 2 ahead)
+    assert bad[0] >= 100 - 6 - 2 and bad[-1] <= 100 + 6 + 3
+    assert np.isfinite(e[:90]).all() and np.isfinite(e[112:]).all()
+    # away from the dropout, the profile's own envelope
+    ref = tire_envelope(np.where(np.isnan(y), 0.0, y), dx, wc)
+    np.testing.assert_array_equal(e[:90], ref[:90])

@@ -107,13 +107,18 @@ def tire_envelope(
     -----
     1. Bridging: the lowest point of a rigid wheel of radius R centred over x,
        :math:`b(x) = \max_{|s| \le w_c} [\,y(x+s) - (R - \sqrt{R^2 - s^2})\,]`
-       (the "rolling wheel" envelope; Gillespie et al. 1980, NCHRP Report 228;
-       a grey dilation with a circular structuring element, scipy.ndimage);
-       a joint groove of width w0 is bridged except for its sag ``w0^2/(8R)``.
+       (the "rolling wheel" envelope; Gillespie et al. 1980, NCHRP Report 228):
+       a grey dilation with a circular structuring element
+       (:func:`rolling_wheel`); a joint groove of width w0 is bridged except for
+       its sag ``w0^2/(8R)``.
     2. Enveloping: the average of ``b`` over the contact length (a centred
-       moving average of ``round(wc/dx)`` samples), which turns a step into the
-       ramp over ``wc`` of Liu & Wang Eq. 14.
-    Ends are padded with the nearest value.
+       moving average of ``round(wc/dx)`` samples, :func:`moving_average`), which
+       turns a step into the ramp over ``wc`` of Liu & Wang Eq. 14.
+    Ends are padded with the nearest value.  Both steps are written in numpy (the
+    same numbers as ``scipy.ndimage.grey_dilation`` and ``uniform_filter1d`` with
+    ``mode="nearest"``, tested against them) so that a roughness report does not
+    import ``scipy.ndimage`` (0.3-0.7 s of a command's start-up).  A NaN sample
+    makes NaN the outputs whose windows reach it, and no others.
     """
     y = as_elevation(elevation)  # 1-D real; a mask's samples become NaN
     spacing = check_spacing(spacing)
@@ -122,15 +127,93 @@ def tire_envelope(
     if not np.isfinite(radius) or radius <= 0:
         raise InputError(f"radius={radius!r}: expected a tire radius > 0 m")
     n_contact = int(round(contact / spacing))
-    if n_contact < 1:
+    if n_contact < 1 or y.size == 0:
         return y.copy()
     s = np.arange(-n_contact, n_contact + 1) * spacing
     s = s[np.abs(s) < radius]
     drop = radius - np.sqrt(radius**2 - s**2)
-    import scipy.ndimage  # imported here: ~0.3 s that most commands do not need
+    return moving_average(rolling_wheel(y, drop), n_contact)
 
-    bridged = scipy.ndimage.grey_dilation(y, structure=-drop, mode="nearest")
-    return scipy.ndimage.uniform_filter1d(bridged, size=n_contact, mode="nearest")
+
+def _pad_nearest(y: NDArray, before: int, after: int) -> NDArray:
+    """``y`` extended by ``before`` copies of its first and ``after`` of its last sample."""
+    return np.concatenate((np.full(before, y[0]), y, np.full(after, y[-1])))
+
+
+def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
+    """Grey dilation of a profile by a symmetric wheel rim: ``max_j (y[i+j] - drop[j])``. [m]
+
+    Parameters
+    ----------
+    y : ndarray (N,)
+        Profile, N >= 1. [m]
+    drop : ndarray (2h+1,)
+        Drop of the rim below its lowest point at offsets ``-h .. h`` samples,
+        symmetric (``R - sqrt(R^2 - s^2)``). [m]
+
+    Returns
+    -------
+    ndarray (N,)
+        The rim's lowest point over each sample (ends padded with the nearest value);
+        NaN where the rim's span reaches a NaN sample. [m]
+
+    Notes
+    -----
+    Gillespie et al. (1980), NCHRP Report 228: the rolling-wheel envelope.  Each
+    output is one addition and comparisons, so it equals
+    ``scipy.ndimage.grey_dilation(y, structure=-drop, mode="nearest")`` bit for bit on
+    finite input (a symmetric structure needs no reflection).
+    """
+    y = np.asarray(y, dtype=np.float64)
+    n, h = y.shape[0], drop.shape[0] // 2
+    yp = _pad_nearest(y, h, h)
+    out = yp[0:n] - drop[0]
+    for j in range(1, drop.shape[0]):
+        np.fmax(out, yp[j:j + n] - drop[j], out=out)
+    if not np.isfinite(y).all():  # fmax skips NaN: mark every span that reaches one
+        bad = np.convolve(~np.isfinite(y), np.ones(2 * h + 1), mode="same") > 0
+        out[bad] = np.nan
+    return out
+
+
+def moving_average(y: NDArray, size: int) -> NDArray:
+    """Centred moving average of ``size`` samples, ends padded with the nearest value. [m]
+
+    Parameters
+    ----------
+    y : ndarray (N,)
+        Signal, N >= 1. [m]
+    size : int
+        Window, samples >= 1 (for an even ``size`` the window reaches ``size // 2``
+        samples back and ``size // 2 - 1`` ahead, as ``scipy.ndimage.uniform_filter1d``).
+
+    Returns
+    -------
+    ndarray (N,)
+        The window means; NaN where a window holds a NaN sample. [m]
+
+    Notes
+    -----
+    A running sum (``cumsum`` of the first window's sum and the entering minus the
+    leaving sample, a sequential accumulation), divided by ``size``: the operation order
+    of scipy 1.17's ``uniform_filter1d``, so the results agree bit for bit on finite
+    input.  Its rounding error grows with the position ``i`` as about
+    ``i * eps * max|y|`` at worst (1e-10 m after 10^6 samples of 1 m elevations), far
+    below a profiler's resolution.
+    """
+    y = np.asarray(y, dtype=np.float64)
+    n, before = y.shape[0], size // 2
+    bad = ~np.isfinite(y)
+    yp = _pad_nearest(np.where(bad, 0.0, y) if bad.any() else y, before, size - before - 1)
+    steps = np.empty(n)
+    steps[0] = np.cumsum(yp[:size])[-1]
+    np.subtract(yp[size:], yp[:n - 1], out=steps[1:])
+    out = np.cumsum(steps) / size
+    if bad.any():
+        hit = np.convolve(_pad_nearest(bad, before, size - before - 1), np.ones(size),
+                          mode="valid") > 0
+        out[hit[:n]] = np.nan
+    return out
 
 
 def envelope_gain(k: ArrayLike, contact: float = DEFAULT_CONTACT_LENGTH) -> NDArray:
