@@ -7,6 +7,7 @@ of the seed file and a few drawn parameters, so a failing case can be replayed.
 
 from __future__ import annotations
 
+import gzip
 import json
 import math
 import re
@@ -16,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from jointride.errors import FormatError, InputError
-from jointride.io import read_erd, read_text, write_csv, write_erd
+from jointride.io import read_erd, read_profile, read_text, write_csv, write_erd
 from jointride.io.text import SPACING_RANGE_M
 from jointride.profile import Profile
 
@@ -36,7 +37,11 @@ HOSTILE_TOKENS = [
 KINDS = (
     "flip", "cut", "cut_line_end", "delete_line", "duplicate_line", "swap_lines",
     "token", "header_field", "bom", "long_line", "blank_lines", "crlf", "stack",
+    "ctrl_z", "decimal_comma", "long_first_line", "gzip",
 )
+#: Mutations that keep the data (the reader must give the seed's values or a named error;
+#: gzip and a DOS end-of-file mark must give the seed's values).
+SAME_VALUES = ("gzip", "ctrl_z")
 #: Mutations that shorten the file (the reader must not accept them silently).
 TRUNCATING = ("cut", "cut_line_end")
 
@@ -96,7 +101,7 @@ def mutate(data: bytes, kind: str, a: float, b: float, token: str, size: int) ->
     """
     if kind == "stack":  # two or three other (non-cutting) mutations in a row
         rng = np.random.default_rng(int(a * 2**40))
-        others = [k for k in KINDS if k not in TRUNCATING and k != "stack"]
+        others = [k for k in KINDS if k not in TRUNCATING and k not in ("stack", "gzip")]
         for _ in range(2 + int(b * 2)):
             data = mutate(data, str(rng.choice(others)), float(rng.random()),
                           float(rng.random()), str(rng.choice(HOSTILE_TOKENS)),
@@ -144,6 +149,15 @@ def mutate(data: bytes, kind: str, a: float, b: float, token: str, size: int) ->
         return b"".join(lines[:li]) + b"\n" * (1 + size % 1000) + b"".join(lines[li:])
     if kind == "crlf":
         return data.replace(b"\n", b"\r\n") if a < 0.5 else data.replace(b"\n", b"\r")
+    if kind == "ctrl_z":  # a DOS editor's end-of-file mark after the last line
+        return data + b"\x1a"
+    if kind == "decimal_comma":  # a European export: 1,5;2,25 (or commas in a comma file)
+        fields = data.replace(b",", b";") if a < 0.5 else data
+        return re.sub(rb"(?<=\d)\.(?=\d)", b",", fields)
+    if kind == "long_first_line":  # a comment line of 64 KiB or more before the file
+        return b"# " + b"x" * (65_536 + size) + b"\n" + data
+    if kind == "gzip":
+        return gzip.compress(data, mtime=0)
     raise ValueError(kind)
 
 
@@ -217,8 +231,13 @@ def check(path: Path, data: bytes, kind: str, seed_data: bytes, reader) -> Outco
     a line within the file, or the line just after its last (a missing line).
     """
     src = str(path)
+    # compressed data is read through read_profile, which finds gzip by its magic bytes
+    # whatever the file's name (the format readers take the decompressed file)
+    reads = read_profile if data[:2] == b"\x1f\x8b" else reader
+    if data[:2] == b"\x1f\x8b":  # the oracle counts the lines of what the reader reads
+        data = gzip.decompress(data)
     try:
-        prof = reader(path)
+        prof = reads(path)
     except (FormatError, InputError) as exc:
         msg = str(exc)
         if src not in msg:
@@ -228,6 +247,14 @@ def check(path: Path, data: bytes, kind: str, seed_data: bytes, reader) -> Outco
             return Outcome("bad", f"line {line} outside the file: {msg[:200]}")
         return Outcome("error", type(exc).__name__)
     y = prof.elevation
+    if kind in SAME_VALUES or kind == "decimal_comma":
+        seed_path = path.with_name("seed_" + path.name)
+        seed_path.write_bytes(seed_data)
+        ref = reader(seed_path)
+        if ref.elevation.shape != y.shape or not np.allclose(
+                ref.elevation, y, rtol=1e-12, atol=0, equal_nan=True):
+            return Outcome("bad", f"{kind}: values differ from the unmutated file's "
+                           f"({y.shape} against {ref.elevation.shape})")
     if np.isinf(y).any():
         return Outcome("bad", "infinite elevation accepted")
     lo, hi = SPACING_RANGE_M

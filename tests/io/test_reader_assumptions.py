@@ -5,6 +5,7 @@ import gzip
 import time
 import tracemalloc
 from importlib.resources import files
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -160,6 +161,33 @@ def test_semicolon_file_with_decimal_commas(tmp_path, erd, truth):
     p = read_profile(path, elevation_unit="mm")
     assert p.channels == ["left", "right"] and p.spacing == pytest.approx(0.025)
     assert channel_iri(p.channel("left"), p.spacing).iri == pytest.approx(truth, rel=2e-3)
+
+
+def test_whitespace_file_with_decimal_commas(tmp_path, erd, truth):
+    # a European text export: "0,025 -2,668 -2,708", fields by spaces
+    path = tmp_path / "eu.txt"
+    rows = "".join(f"{_comma(d)}  {_comma(a)} {_comma(b)}\n" for d, a, b in zip(
+        erd.distance, erd.channel("LWP") * 1000, erd.channel("RWP") * 1000, strict=True))
+    path.write_text("distance left right\n" + rows)
+    p = read_profile(path, elevation_unit="mm")
+    assert p.channels == ["left", "right"] and p.spacing == pytest.approx(0.025)
+    assert channel_iri(p.channel("left"), p.spacing).iri == pytest.approx(truth, rel=2e-3)
+    assert "whitespace" in p.metadata["decimal_comma"]
+
+
+def test_a_dos_end_of_file_mark_is_not_data(tmp_path, erd):
+    # old DOS editors and profiler software end a file with Ctrl-Z (0x1A)
+    src = Path(EXAMPLE).read_bytes()
+    path = tmp_path / "dos.erd"
+    path.write_bytes(src.replace(b"\n", b"\r\n") + b"\x1a")
+    p = read_profile(path)
+    np.testing.assert_array_equal(p.elevation, erd.elevation)
+    # only as the last byte: a Ctrl-Z among the data is still refused, by line
+    bad = tmp_path / "mid.erd"
+    lines = src.splitlines(keepends=True)
+    bad.write_bytes(b"".join(lines[:20]) + b"\x1a\n" + b"".join(lines[20:]))
+    with pytest.raises(FormatError, match="line 21"):
+        read_profile(bad)
 
 
 def test_ambiguous_whole_number_pairs_refused_with_the_fix(tmp_path):

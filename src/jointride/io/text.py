@@ -301,6 +301,9 @@ class _Window(io.RawIOBase):
 def data_end(handle: io.BufferedReader, start: int) -> int:
     """Byte offset just after the last non-whitespace byte at or after ``start``. [byte]
 
+    One DOS end-of-file mark (Ctrl-Z, byte 0x1A) as the file's last non-blank byte, as
+    old DOS editors and profiler software write, is not data.
+
     Parameters
     ----------
     handle : io.BufferedReader
@@ -322,11 +325,14 @@ def data_end(handle: io.BufferedReader, start: int) -> int:
     handle.seek(0, os.SEEK_END)
     end = handle.tell()
     block = 65536
+    mark = True  # a Ctrl-Z may still come (only the last non-blank byte can be one)
     while end > start:
         lo = max(start, end - block)
         handle.seek(lo)
         chunk = handle.read(end - lo)
         stripped = chunk.rstrip()
+        if mark and stripped.endswith(b"\x1a"):
+            stripped, mark = stripped[:-1].rstrip(), False
         if stripped:
             return lo + len(stripped)
         end = lo
@@ -1021,6 +1027,8 @@ def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
     Two layouts are read (issue: European spreadsheets write ``-2,668`` for -2.668):
 
     * fields separated by ``;`` or tabs, values with a comma (``0;-2,668;-2,708``);
+    * fields separated by spaces, every row's values numbers, with a comma in each row
+      (``0,25 -2,668 -2,708``);
     * one value per row: every row two whole numbers joined by a comma
       (``-2,668``), under a header of one name, or without a header when the
       first numbers do not increase (a distance column would) and every second
@@ -1034,8 +1042,8 @@ def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
     Returns
     -------
     dict or None
-        ``{"separator": ";" | "\t" | None, "reason": str}``; None for a file with
-        decimal points.
+        ``{"separator": ";" | "\t" | " " | None, "reason": str}`` (``" "``: runs of
+        whitespace; None: one column); None for a file with decimal points.
 
     Raises
     ------
@@ -1056,6 +1064,13 @@ def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
                 return {"separator": sep, "reason": f"fields separated by {sep!r} hold "
                         "numbers with a comma (as -2,668)"}
             return None
+    tokens = [r.split() for r in data]
+    if all(len(t) >= 2 for t in tokens) and all(
+            _COMMA_NUMBER.fullmatch(v) or _NUMBER.fullmatch(v) or v in _NA_SET
+            for t in tokens for v in t) and all(
+            any(_COMMA_NUMBER.fullmatch(v) for v in t) for t in tokens):
+        return {"separator": " ", "reason": "fields separated by whitespace hold numbers "
+                "with a comma (as -2,668)"}
     pairs = [_INT_COMMA_INT.fullmatch(r) for r in data]
     if not all(pairs) or len(data) < 2:
         return None
@@ -1096,15 +1111,15 @@ def _read_decimal_comma(path: str | os.PathLike, how: dict[str, Any], kwargs: di
                 else:
                     out.write(raw.replace(b",", b"."))
         try:
-            profile = read_text(target, **{**kwargs, "delimiter": sep if sep else ","},
-                                _decimal=False)
+            delimiter = None if sep == " " else sep if sep else ","  # None: whitespace
+            profile = read_text(target, **{**kwargs, "delimiter": delimiter}, _decimal=False)
         except FormatError as exc:  # named by the file the user gave
             raise FormatError(src, exc.line, exc.problem.replace(target, src)) from None
         except InputError as exc:
             raise InputError(str(exc).replace(target, src)) from None
     profile.source = src
     profile.metadata["decimal_comma"] = how["reason"] + "; read with ',' as the decimal mark"
-    profile.metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
+    profile.metadata["delimiter"] = {"value": {None: None, " ": None, "\t": "\\t"}.get(sep, sep),
                                      "inferred": True}
     return profile
 
