@@ -76,7 +76,8 @@ def test_envelope_steps_equal_scipy_ndimage(n, half, size, seed):
     # would differ by the running sum's rounding, at most ~n eps max|y| (moving_average)
     ours = moving_average(y, size)
     ref = nd.uniform_filter1d(y, size=size, mode="nearest")
-    np.testing.assert_allclose(ours, ref, rtol=0, atol=4 * n * np.finfo(float).eps * np.abs(y).max())
+    bound = 4 * n * np.finfo(float).eps * np.abs(y).max()
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=bound)
 
 
 def test_envelope_marks_only_the_windows_that_reach_a_dropout():
