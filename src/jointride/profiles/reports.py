@@ -36,9 +36,9 @@ from .segments import (
     RoughSpots,
     SegmentIRI,
     _check_length,
+    _continuous_and_rates,
     _continuous_from_rates,
     channel_iri,
-    continuous_iri,
     localized_roughness,
     segment_iri,
 )
@@ -268,6 +268,7 @@ def roughness_report(
     cont: dict[str, ContinuousIRI] = {}
     spots: dict[str, RoughSpots] = {}
     psis: dict[str, JerkPSI] = {}
+    rates: dict[str, NDArray] = {}  # |z1 - z3| per channel, from the continuous IRI [m/m]
 
     def analyse(name: str, y: NDArray) -> None:
         segs[name] = seg = segment_iri(
@@ -285,15 +286,8 @@ def roughness_report(
             per[name] = channel_iri(y, dx, channel=name, fill=fill, vehicle=vehicle)
         if continuous_window is not None:
             try:
-                cont[name] = continuous_iri(
-                    y,
-                    dx,
-                    continuous_window,
-                    start=start,
-                    channel=name,
-                    fill=fill,
-                    vehicle=vehicle,
-                )
+                cont[name], rates[name] = _continuous_and_rates(
+                    y, dx, continuous_window, start, name, fill, vehicle)
             except InputError as exc:
                 notes.append(f"{name}: continuous IRI skipped: {exc}")
             else:
@@ -327,8 +321,9 @@ def roughness_report(
         segs["HRI"] = segment_iri(half, dx, seg_len, start=start, channel="HRI", vehicle=vehicle)
         if continuous_window is not None:
             try:
-                yl_rates = abs_rates(yl, dx, vehicle)
-                yr_rates = abs_rates(yr, dx, vehicle)
+                # the wheel paths' own rates (the same filled profiles), when computed above
+                yl_rates = rates[lname] if lname in rates else abs_rates(yl, dx, vehicle)
+                yr_rates = rates[rname] if rname in rates else abs_rates(yr, dx, vehicle)
                 cont["MRI"] = _continuous_from_rates(
                     0.5 * (yl_rates + yr_rates), dx, continuous_window, start, "MRI"
                 )

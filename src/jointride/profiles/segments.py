@@ -707,11 +707,24 @@ def continuous_iri(
     E1926 filter, restarted only after dropouts), so window ``i`` equals the
     brute-force mean of the reference rates ``i .. i+m-1``.
     """
+    return _continuous_and_rates(elevation, spacing, window, start, channel, fill, vehicle,
+                                 speed)[0]
+
+
+def _continuous_and_rates(
+    elevation: ArrayLike, spacing: float, window: float, start: float, channel: str,
+    fill: str | None, vehicle: str | QuarterCar, speed: float = IRI_SPEED,
+) -> tuple[ContinuousIRI, NDArray]:
+    """:func:`continuous_iri` and the rectified rates it was computed from. [m/km], [m/m]
+
+    The roughness report reuses the rates for the continuous MRI (one E1926 pass per
+    wheel path, not two).
+    """
     dx = check_spacing(spacing)
     w = _check_length(window, "window", dx)
     y, _ = fill_dropouts(as_elevation(elevation), fill)
     rates = abs_rates(y, dx, vehicle, speed)
-    return _continuous_from_rates(rates, dx, w, float(start), channel)
+    return _continuous_from_rates(rates, dx, w, float(start), channel), rates
 
 
 @dataclass
