@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import time
 
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
+
 from jointride.model.roughness import class_gd0, random_profile
 from jointride.profiles.profilograph import profilograph
 from jointride.profiles.psd import profile_psd
@@ -24,6 +26,7 @@ def best_of(func, repeat: int = 3) -> float:
 
 
 def main() -> None:
+    print(describe(), flush=True)
     dx = 0.025
     y = random_profile(400_001, dx, class_gd0("B"), rng=1)
     cases = {

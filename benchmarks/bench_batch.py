@@ -34,7 +34,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -44,6 +43,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def write_files(directory: Path, n: int, length: float, spacing: float = 0.025) -> list[str]:
@@ -96,14 +96,7 @@ def _timed(cmd: list[str], env: dict[str, str]) -> float:
 
 def machine() -> list[str]:
     """CPU model, cores, Python, numpy, and the BLAS/OpenMP threadpools."""
-    cpu = platform.processor() or "unknown CPU"
-    with contextlib.suppress(Exception):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    lines = [f"CPU: {cpu}, {os.cpu_count()} logical cores; Python {platform.python_version()}, "
-             f"numpy {np.__version__}"]
+    lines = [describe()]
     with contextlib.suppress(Exception):
         import scipy.linalg  # noqa: F401  (loads scipy's BLAS too)
         from threadpoolctl import threadpool_info

@@ -23,6 +23,7 @@ import argparse
 import time
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.profiles.compare import compare_runs
 from jointride.profiles.grinding import grind
@@ -63,6 +64,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--km", default="0.5,1.6,8")
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     one(0.3)  # warm-up
     for km in (float(v) for v in args.km.split(",")):
         res = one(km)

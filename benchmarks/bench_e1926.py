@@ -48,6 +48,7 @@ import numba
 import numpy as np
 import scipy
 import scipy.signal
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.model.roughness import random_profile
 from jointride.profiles import jerk
@@ -61,27 +62,10 @@ from jointride.standards.e1926 import (
     transition_matrices,
 )
 
-SIMD_FEATURES = ("sse2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
-
 
 def cpu_line() -> str:
-    """CPU model (``/proc/cpuinfo``), LLVM's name for it and its vector features."""
-    from llvmlite import binding as llb
-
-    cpu = "unknown"
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    name, flat = llb.get_host_cpu_name(), llb.get_host_cpu_features().flatten()
-    simd = [f for f in SIMD_FEATURES if f"+{f}" in flat.split(",")]
-    return (f"CPU: {cpu} (LLVM: {name}), {os.cpu_count()} logical cores, vector features "
-            f"{' '.join(simd) or '-'}; E1926 lanes for this host "
-            f"{_kernel_jit.host_lanes(name, flat)}")
+    """CPU model, LLVM's name for it, its vector features and this host's E1926 lanes."""
+    return describe()
 
 
 def versions() -> str:

@@ -52,6 +52,7 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 LENGTHS_KM = (1, 4, 16, 64)
 SPACING = 0.025  # [m]
@@ -220,6 +221,8 @@ def main() -> None:
     if a.child_joints:
         print(json.dumps(random_faults_child(a.child_joints)))
         return
+    if not a.json:
+        print(describe(), flush=True)
     kinds = [k for k in a.kinds.split(",") if k]
     records = []
     mb = 1e6

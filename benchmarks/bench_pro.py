@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.io.pro import read_pro, write_pro
 
@@ -61,6 +62,8 @@ def main() -> None:
     ap.add_argument("--km", type=float, default=12.0, help="profile length [km]")
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         src = Path(tmp) / "bench.PRO"
         n = make_file(src, args.km)

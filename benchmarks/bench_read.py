@@ -31,6 +31,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 KINDS = ["pandas", "pyarrow", "erd_pandas_path", "erd_fast", "erd_fast_report"]
 LABELS = {
@@ -171,6 +172,8 @@ def main() -> None:
     ap.add_argument("--file", help=argparse.SUPPRESS)
     ap.add_argument("--small", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if not args.child:
+        print(describe(), flush=True)
     if args.child:
         _run(args.child, args.file, args.small)
         return

@@ -28,6 +28,7 @@ import tempfile
 import time
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def _pages(pdf: bytes) -> int:
@@ -77,6 +78,8 @@ def main() -> None:
     ap.add_argument("--miles", default="1,4,10,20")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     rows = [one(float(m)) for m in args.miles.split(",")]
     if args.json:
         print(json.dumps(rows, indent=2))

@@ -48,6 +48,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def run(cmd: list[str], env: dict[str, str] | None = None, stdin: str | None = None) -> float:
@@ -96,6 +97,8 @@ def main() -> None:
     ap.add_argument("--cli", default=None,
                     help='command to run jointride (default: "python -m jointride.cli")')
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     py = sys.executable
     cli = shlex.split(args.cli) if args.cli else [py, "-m", "jointride.cli"]
     rep = args.repeat

@@ -36,6 +36,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def free_port() -> int:
@@ -77,6 +78,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5, help="rounds of 20 joint requests")
     args = parser.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     rounds = max(1, min(args.rounds, 100))  # bounded
     port = free_port()
     base = f"http://127.0.0.1:{port}"

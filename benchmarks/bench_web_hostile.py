@@ -29,6 +29,7 @@ import urllib.request
 from importlib.resources import files
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def free_port() -> int:
@@ -76,6 +77,8 @@ def main() -> None:
     ap.add_argument("--no-background", action="store_true",
                     help="time the joint cases alone (the baseline)")
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     from jointride.budget import WEB_MAX_SIMULATED_SAMPLES, steady_state_samples
 
     port = free_port()

@@ -31,6 +31,7 @@ import time
 
 import click
 from click.testing import CliRunner
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.checks import RANGES
 from jointride.cli import main
@@ -154,6 +155,8 @@ def main_() -> int:
                         help="address-space limit in GB: a blow-up becomes a MemoryError "
                         "(counted as a failure) instead of a machine out of memory")
     args = parser.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     limit = int(args.memory_limit * 2**30)
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     rng = random.Random(args.seed)

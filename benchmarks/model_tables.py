@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 import pandas as pd
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.demo import markdown_table as md
 from jointride.model.baseroad import base_road, joints_on_base_road
@@ -147,6 +148,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seeds", type=int, default=20)
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     t0 = time.time()
     print("## Summary: joints alone, Golden Car 80 km/h, 4.5 m slabs, 10 mm joints, "
           f"{1000 * DEFAULT_CONTACT_LENGTH:.0f} mm contact\n")

@@ -30,6 +30,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 from jointride.model.roughness import ISO_CLASSES
 from jointride.profiles.faults import fault_survey
@@ -145,6 +146,7 @@ def run_joint_free(iri: float, dx: float, seed: int, *, heavy: bool = True) -> d
 
 
 def main() -> None:
+    print(describe(), flush=True)
     t0 = time.perf_counter()
     print("### Grid: 4.5 m slabs, slab length not given\n")
     print(

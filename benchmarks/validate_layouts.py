@@ -43,7 +43,6 @@ within 0.25 mm in every full section; recall >= 90 % at IRI 3.
 from __future__ import annotations
 
 import argparse
-import platform
 import sys
 import time
 from collections.abc import Callable
@@ -59,6 +58,7 @@ from jointride.profiles.sections import section_faulting
 from jointride.profiles.synthetic import synthetic_layout_profile, synthetic_unjointed_profile
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 from validate_faults import match  # noqa: E402
 
 FT = 0.3048
@@ -312,16 +312,6 @@ def run_joint_free(cases: tuple[tuple[float, float], ...], seeds: int,
               f"{worst:.2f} | {pred} | {crack} |", flush=True)
 
 
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true",
@@ -337,15 +327,13 @@ def main(argv: list[str] | None = None) -> None:
         args.seeds = 1 if args.quick else 2
     if args.seeds < 1:
         ap.error("--seeds: expected at least 1")
-    import scipy
 
     name, survey = surveyor()
     detector = "ground truth (--oracle)" if args.oracle else name
     t0 = time.perf_counter()
     warm = synthetic_layout_profile(200.0, 0.025, rng=0)  # first-call costs out of the timings
     survey({n: warm.elevation[k] for k, n in enumerate(warm.channels)}, 0.025)
-    print(f"CPU: {cpu_model()}; Python {platform.python_version()}, numpy {np.__version__}, "
-          f"scipy {scipy.__version__}, jointride {jointride.__version__}; detector: {detector}; "
+    print(f"{describe()}; jointride {jointride.__version__}; detector: {detector}; "
           f"grid: {'quick' if args.quick else 'full'}, {args.seeds} profile(s) of 1 mi per cell")
     conditions = QUICK_CONDITIONS if args.quick else FULL_CONDITIONS
     for no, key in enumerate(LAYOUTS):
