@@ -234,3 +234,93 @@ def test_a_first_line_over_64_kib_is_read(tmp_path, erd, where):
         path.write_text("distance_m,left_m" + " " * 70_000 + "\n" + rows)
     p = read_profile(path)
     np.testing.assert_allclose(p.channel(p.channels[0]), erd.channel("LWP"), atol=1e-9)
+
+
+# ------------------------------------------------- assumed units that look like another one
+
+
+def _suspects(p):
+    return [w for w in quality_report(p).warnings if w.code.endswith("_unit_suspect")]
+
+
+def test_inch_stations_in_feet_a_warning_naming_the_column_and_the_fix(tmp_path, erd):
+    # a 1-inch profiler writing stations in ft: steps of 1/12 = 0.0833 "m"
+    n = 4000
+    path = tmp_path / "inch.csv"
+    pd.DataFrame({"station": np.arange(n) / 12.0,
+                  "left": erd.channel("LWP")[:n]}).to_csv(path, index=False)
+    p = read_profile(path)
+    (w,) = _suspects(p)
+    assert w.code == "distance_unit_suspect"
+    assert w.details["suggested_distance_unit"] == "ft"
+    assert w.details["spacing_if_suggested_m"] == pytest.approx(0.0254, rel=1e-9)  # 1 in
+    assert w.details["column"] == "station"
+    assert "distance column `station` has no unit; assumed m, but its steps of 0.08333" in \
+        w.message
+    assert "give `--distance-unit ft` or name the column `station_ft`" in w.message
+    # both fixes the message gives read the file at 1 in
+    assert read_profile(path, distance_unit="ft").spacing == pytest.approx(0.0254, rel=1e-9)
+    renamed = tmp_path / "renamed.csv"
+    renamed.write_text(path.read_text().replace("station,", "station_ft,", 1))
+    q = read_profile(renamed)
+    assert q.spacing == pytest.approx(0.0254, rel=1e-9) and not _suspects(q)
+
+
+def test_the_warning_is_in_the_json_record(tmp_path, erd):
+    import json
+
+    from click.testing import CliRunner
+
+    from jointride.cli.profiles import iri_command
+
+    res = CliRunner().invoke(iri_command, [str(_feet_file(tmp_path, erd)), "--json", "--no-psi"])
+    assert res.exit_code == 0, res.output
+    (w,) = [w for w in json.loads(res.stdout)["files"][0]["warnings"]
+            if w["code"] == "distance_unit_suspect"]
+    assert "`--distance-unit ft` or name the column `station_ft`" in w["message"]
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.25 * 0.3048, 0.3048, 0.25])
+def test_metre_files_on_usual_grids_have_no_unit_warning(tmp_path, erd, dx):
+    # 25 mm, 0.25 ft and 1 ft expressed in m, 0.25 m: usual intervals in metres
+    n = 3000
+    path = tmp_path / "m.csv"
+    pd.DataFrame({"station": np.arange(n) * dx,
+                  "left": erd.channel("LWP")[:n]}).to_csv(path, index=False)
+    assert _suspects(read_profile(path)) == []
+
+
+def test_the_shipped_example_as_unitless_csv_has_no_unit_warning(tmp_path, erd):
+    path = tmp_path / "ex.csv"
+    pd.DataFrame({"station": erd.distance, "left": erd.channel("LWP"),
+                  "right": erd.channel("RWP")}).to_csv(path, index=False)
+    p = read_profile(path)
+    assert p.metadata["units_assumed"] == ["elevation", "distance"]
+    assert _suspects(p) == []
+
+
+def test_inch_elevations_a_warning_with_the_iri_they_would_give(tmp_path, erd, truth):
+    path = tmp_path / "in.csv"
+    pd.DataFrame({"distance_m": erd.distance,
+                  "left": erd.channel("LWP") / 0.0254}).to_csv(path, index=False)
+    p = read_profile(path)
+    (w,) = _suspects(p)
+    assert (w.code, w.channel) == ("elevation_unit_suspect", "left")
+    assert w.details["suggested_elevation_unit"] == "in"
+    # IRI is linear in the elevations: the IRI as read, times one inch, is the true one
+    assert w.details["iri_m_per_km"] == pytest.approx(truth / 0.0254, rel=1e-6)
+    assert w.details["iri_if_suggested_m_per_km"] == pytest.approx(truth, rel=1e-6)
+    assert "give `--elevation-unit in` or name the column `left_in`" in w.message
+    assert "implausible_iri" not in {x.code for x in quality_report(p).warnings}
+    fixed = read_profile(path, elevation_unit="in")
+    assert channel_iri(fixed.channel("left"), fixed.spacing).iri == pytest.approx(truth,
+                                                                                  rel=1e-6)
+    assert _suspects(fixed) == []
+
+
+def test_stated_elevation_units_keep_the_plain_implausible_iri(tmp_path, erd):
+    path = tmp_path / "mm.csv"  # the unit is stated (m) and wrong: no unit was assumed
+    pd.DataFrame({"distance_m": erd.distance,
+                  "left_m": erd.channel("LWP") * 1000}).to_csv(path, index=False)
+    codes = {w.code for w in quality_report(read_profile(path)).warnings}
+    assert "implausible_iri" in codes and "elevation_unit_suspect" not in codes

@@ -308,13 +308,14 @@ def test_cli_iri_json_and_csv_carry_warnings(two_files, tmp_path) -> None:
     files = json.loads(res.stdout)["files"]
     assert len(files) == 2 and all(isinstance(f["warnings"], list) for f in files)
     assert files[0]["warnings"] == []
-    assert {w["code"] for w in files[1]["warnings"]} == {"implausible_iri"}
+    # no unit in the column names: assumed m, and the IRI says mm, with the fix
+    assert {w["code"] for w in files[1]["warnings"]} == {"elevation_unit_suspect"}
     assert files[0]["channels"]["LWP"]["coverage_fraction"] == 1.0
     assert [h["keyword"] for h in files[0]["header_iri"]] == ["IRILWP", "IRIRWP"]
     frame = pd.read_csv(out, keep_default_na=False)
     assert set(frame.loc[frame["source"] == two_files[0], "warnings"]) == {""}
     assert set(frame.loc[frame["source"] == two_files[1], "warnings"]) == {
-        "implausible_iri[left]; implausible_iri[right]"}
+        "elevation_unit_suspect[left]; elevation_unit_suspect[right]"}
 
 
 def test_cli_faults_json_carries_warnings(two_files) -> None:
@@ -323,7 +324,7 @@ def test_cli_faults_json_carries_warnings(two_files) -> None:
     files = json.loads(res.stdout)["files"]
     assert len(files) == 2 and all(isinstance(f["warnings"], list) for f in files)
     assert files[0]["warnings"] == []
-    assert {w["code"] for w in files[1]["warnings"]} == {"implausible_iri"}
+    assert {w["code"] for w in files[1]["warnings"]} == {"elevation_unit_suspect"}
 
 
 def test_docs_table_shows_every_threshold() -> None:

@@ -978,7 +978,19 @@ def _infer_unit(src: str, names: list[str], what: str) -> str | None:
     return found.pop() if found else None
 
 
-def _base_name(name: str) -> str:
+def base_name(name: str) -> str:
+    """A column name without its unit, lower case: ``"Station [ft]"`` -> ``"station"``.
+
+    Parameters
+    ----------
+    name : str
+        A column name as in the file.
+
+    Returns
+    -------
+    str
+        The name up to its first ``[``, ``(`` or ``_``, stripped and lower case.
+    """
     base = name.strip().lower()
     for cut in ("[", "(", "_"):
         base = base.split(cut)[0].strip()
@@ -1300,7 +1312,7 @@ def read_text(
             raise InputError(f"{src}: spacing: give either distance_column or spacing, not both")
     elif spacing is None:
         for i, n in enumerate(col_names):
-            if _base_name(n) in DISTANCE_NAMES:
+            if base_name(n) in DISTANCE_NAMES:
                 dcol = i
                 break
         if dcol is None and not has_header and ncols >= 2 and _increasing(values[:, 0]):
@@ -1313,7 +1325,7 @@ def read_text(
                 "give distance_column= or spacing= (CLI: --distance-column or --spacing)"
             )
     elif columns is None:
-        named = [n for n in col_names if _base_name(n) in DISTANCE_NAMES]
+        named = [n for n in col_names if base_name(n) in DISTANCE_NAMES]
         if named:
             raise InputError(
                 f"spacing={spacing!r}: {src} has a distance column {named[0]!r}; give "

@@ -929,26 +929,50 @@ def reading_notes(profile: Any) -> list[QualityWarning]:
     return notes
 
 
+def _distance_column_name(profile: Any) -> str | None:
+    """Name of the column the distances were read from, from ``metadata["columns"]``.
+
+    The column that is no channel (the one named like a distance if several are not),
+    or None when that cannot be told (a file without a header row has numbered columns).
+    """
+    from ..io.text import DISTANCE_NAMES, base_name
+
+    meta = getattr(profile, "metadata", {}) or {}
+    columns = [str(c) for c in meta.get("columns") or []]
+    others = [c for c in columns if c not in set(profile.channels)]
+    named = [c for c in others if base_name(c) in DISTANCE_NAMES]
+    pick = named[0] if named else (others[0] if len(others) == 1 else None)
+    return None if pick is None or pick.isdigit() else pick
+
+
+def _rename_fix(column: str | None, unit: str) -> str:
+    """`` or name the column `<column>_<unit>``` when the column has a name, else ``""``."""
+    return f" or name the column `{column}_{unit}`" if column else ""
+
+
 def check_assumed_units(profile: Any) -> list[QualityWarning]:
-    """Warn when a unit was assumed and the values look like another one, with the fix.
+    """Warn when the distance unit was assumed and the stations look like another one.
 
     Distances read as m (no unit given) whose interval is no usual interval in
     metres, but is one in feet or inches (:data:`COMMON_INTERVALS_M`): stations
-    0.082 "m" apart are 0.082 ft = 25 mm, and reading them as metres lengthens the
-    road 3.28 times and lowers IRI by about half. When the elevations were assumed
-    m too, the warning says they are likely in the same unit (IRI is proportional
-    to the elevation scale: ft read as m is 3.28 x).
+    0.082 "m" apart are 0.082 ft = 25 mm, 0.0833 "m" apart are 0.0833 ft = 1 in, and
+    reading them as metres lengthens the road 3.28 times and lowers IRI by about half.
+    A metre file on a foot grid (0.0762 m = 0.25 ft, 0.3048 m = 1 ft) is no warning:
+    those are usual intervals in metres. When the elevations were assumed m too, the
+    warning says they are likely in the same unit (IRI is proportional to the
+    elevation scale: ft read as m is 3.28 x).
 
     Parameters
     ----------
     profile : Profile
-        As read (``metadata["units_assumed"]``, spacing [m]).
+        As read (``metadata["units_assumed"]``, ``metadata["columns"]``, spacing [m]).
 
     Returns
     -------
     list of QualityWarning
-        ``"distance_unit_suspect"`` with ``suggested_distance_unit`` and
-        ``spacing_if_suggested_m``; empty otherwise.
+        ``"distance_unit_suspect"`` with ``suggested_distance_unit``,
+        ``spacing_if_suggested_m`` and the fix (the option, and the column name with
+        the unit); empty otherwise.
 
     Examples
     --------
@@ -971,14 +995,70 @@ def check_assumed_units(profile: Any) -> list[QualityWarning]:
         if hit is None:
             continue
         both = "elevation" in assumed
-        msg = (f"distance unit assumed m, but the interval {dx:.6g} m is no usual one; in "
-               f"{unit} it would be {_fmt_length(alt)}: read with --distance-unit {unit}"
-               + (f" (and --elevation-unit {unit} if the elevations are in {unit} too: "
+        column = _distance_column_name(profile)
+        what = f"distance column `{column}`" if column else "the distance column"
+        msg = (f"{what} has no unit; assumed m, but its steps of {dx:.4g} look like {unit} "
+               f"({_fmt_length(alt)}): give `--distance-unit {unit}`{_rename_fix(column, unit)}"
+               + (f" (and `--elevation-unit {unit}` if the elevations are in {unit} too: "
                   f"IRI scales with them)" if both else ""))
         return [QualityWarning("distance_unit_suspect", msg, None, details={
             "spacing_m": dx, "distance_unit_read": "m", "suggested_distance_unit": unit,
-            "spacing_if_suggested_m": alt, "elevation_unit_assumed": both})]
+            "spacing_if_suggested_m": alt, "elevation_unit_assumed": both,
+            "column": column, "option": "--distance-unit"})]
     return []
+
+
+def check_assumed_elevation(iri: float, profile: Any, channel: str) -> list[QualityWarning]:
+    """Warn when the elevation unit was assumed and the channel's roughness looks like another.
+
+    IRI is the average rectified slope of the profile (ASTM E1926 clause 3.1.3), so it
+    measures the elevations' magnitude independently of their datum: elevations read
+    in m whose IRI is implausible (:data:`IRI_MIN`, :data:`IRI_MAX`) while in another
+    unit it is a usual one (:func:`check_iri`'s candidates, nearest to
+    :data:`IRI_TYPICAL`) were likely written in that unit: inches read as m give
+    39.4 x the IRI, feet 3.28 x (detected when the true IRI is above
+    ``IRI_MAX / 3.28`` = 6.1 m/km), mm 1000 x. Replaces :func:`check_iri`'s
+    ``"implausible_iri"`` for such a channel (same details, plus the fix).
+
+    Parameters
+    ----------
+    iri : float
+        The channel's IRI as computed from the elevations read as m. [m/km]
+    profile : Profile
+        As read (``metadata["units_assumed"]``).
+    channel : str
+        The channel (the column name without a unit).
+
+    Returns
+    -------
+    list of QualityWarning
+        ``"elevation_unit_suspect"`` with ``suggested_elevation_unit`` and
+        ``iri_if_suggested_m_per_km``; empty when the unit was not assumed or the IRI
+        is plausible or no unit explains it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from jointride.profile import Profile
+    >>> p = Profile(np.zeros((9, 1)), 0.25, ["left"], metadata={"units_assumed": ["elevation"]})
+    >>> check_assumed_elevation(55.0, p, "left")[0].details["suggested_elevation_unit"]
+    'in'
+    """
+    meta = getattr(profile, "metadata", {}) or {}
+    if "elevation" not in (meta.get("units_assumed") or []):
+        return []
+    out = []
+    for w in check_iri(iri, channel=channel, elevation_unit="m"):
+        unit = w.details.get("suggested_elevation_unit")
+        if unit is None:
+            continue
+        alt = w.details["iri_if_suggested_m_per_km"]
+        msg = (f"elevation column `{channel}` has no unit; assumed m, but its IRI "
+               f"{float(iri):.4g} m/km looks like {unit} (IRI {alt:.4g} m/km): give "
+               f"`--elevation-unit {unit}`{_rename_fix(channel, unit)}")
+        out.append(QualityWarning("elevation_unit_suspect", msg, channel,
+                                  details={**w.details, "option": "--elevation-unit"}))
+    return out
 
 
 # --------------------------------------------------------------------------- whole profile
@@ -1066,8 +1146,8 @@ def quality_report(
         value = float(getattr(res, "iri", res))
         computed[name] = value
         if not any(w.code == "constant_channel" for w in elev):
-            rep.warnings.extend(check_iri(value, channel=name,
-                                          elevation_unit=_unit_of(profile, name, "elevation")))
+            rep.warnings.extend(check_assumed_elevation(value, profile, name) or check_iri(
+                value, channel=name, elevation_unit=_unit_of(profile, name, "elevation")))
         if hasattr(res, "coverage"):
             rep.warnings.extend(check_coverage(res.coverage, channel=name,
                                                policy=getattr(res, "policy", "")))
@@ -1090,6 +1170,7 @@ __all__ = [
     "check_coverage",
     "check_elevations",
     "check_iri",
+    "check_assumed_elevation",
     "check_assumed_units",
     "spacing_warnings",
     "compare_header_iri",
