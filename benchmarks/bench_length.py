@@ -87,7 +87,7 @@ def child(kind: str, length_km: float) -> dict[str, float]:
     # warm-up: every compiled kernel loaded (long profiles use the parallel ones, which
     # the 300 m profile below does not reach) and the caches filled, so that neither
     # compilation nor loading is part of the measurement
-    from jointride.jit import warm_up
+    from jointride.batch import warm_up
     from jointride.profile import Profile
     from jointride.profiles.faults import fault_survey
     from jointride.profiles.reports import roughness_report

@@ -54,7 +54,8 @@ def _run(kind: str, path: str, small: str) -> None:
     """Child: warm up on a small file, then time ``kind`` once on ``path``; print JSON."""
     import pandas as pd
 
-    from jointride.io import read_erd, text
+    from jointride.io import blocks as text
+    from jointride.io import read_erd
     from jointride.profiles.reports import roughness_report
 
     def pandas_block(p: str) -> np.ndarray:

@@ -14,7 +14,7 @@ waits for it):
   fresh install**: every repetition gets a new, empty ``NUMBA_CACHE_DIR`` (numba
   then ignores any cache next to the package), so nothing compiled is on disk; then
   the second run on that same cache;
-* the one-time compilation of all kernels (``jointride.jit.warm_up``) and the
+* the one-time compilation of all kernels (``jointride.batch.warm_up``) and the
   same 1 km ``iri`` once the kernels are cached;
 * end to end on a 10^6-sample two-channel ERD file (25 km at 25 mm): ``jointride
   iri FILE`` (kernels cached) and, with ``--fortran PATH`` or the environment
@@ -133,7 +133,7 @@ def main() -> None:
         row("jointride iri 1 km, first run (no compiled kernels)", lambda: next(it_first))
         row("jointride iri 1 km, second run", lambda: next(it_second))
 
-        warm_code = "from jointride.jit import warm_up; warm_up(quiet=True)"
+        warm_code = "from jointride.batch import warm_up; warm_up(quiet=True)"
         t_compile = run([py, "-c", warm_code], env=warm_env)
         rows.append(("one-time compilation of all kernels (warm_up)", (t_compile,) * 3))
         print(f"compilation: {t_compile:.1f} s", file=sys.stderr)

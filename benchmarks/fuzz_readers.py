@@ -92,7 +92,7 @@ def worker() -> None:
     """Read cases named on stdin (JSON lines), answer each on stdout (JSON lines)."""
     from fuzz_mutations import check, mutate, reader_for, seed_files
 
-    from jointride.io import text as text_module
+    from jointride.io import blocks as text_module
 
     # warm up: compile the parser and import the reference path before measuring
     warm = Path(tempfile.mkdtemp(prefix="jointride-fuzz-warm-"))

@@ -92,7 +92,7 @@ def test_atomic_write_failure_keeps_old_file(tmp_path, monkeypatch) -> None:
     def fail(src, dst):
         raise OSError("disk full")
 
-    monkeypatch.setattr(batch.os, "replace", fail)
+    monkeypatch.setattr(os, "replace", fail)
     with pytest.raises(OSError, match="disk full"):
         batch.write_frame_csv(target, pd.DataFrame({"a_m": [1.0]}))
     assert target.read_text(encoding="utf-8") == "old"
@@ -258,7 +258,7 @@ def test_parquet_part_is_never_visible_half_written(tmp_path, monkeypatch) -> No
     def fail(src, dst):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(batch.os, "replace", fail)
+    monkeypatch.setattr(os, "replace", fail)
     import jointride.atomic
 
     monkeypatch.setattr(jointride.atomic.os, "replace", fail)
@@ -472,9 +472,9 @@ def test_numpy_allocation_failure_is_reported_as_memory_error() -> None:
 
 
 def _engine_of(path: str) -> object:
-    from jointride.standards import e1926
+    from jointride import jit
 
-    return e1926.jit_forced()
+    return jit.jit_forced()
 
 
 def test_a_batch_runs_every_file_on_the_compiled_kernels_wherever_it_runs(tmp_path) -> None:

@@ -1,6 +1,6 @@
 """The one table of plausible sample intervals (jointride.checks.SPACING_LEVELS).
 
-Three levels, used in three places: a file's interval (io.text.check_spacing, refused),
+Three levels, used in three places: a file's interval (io.limits.check_spacing, refused),
 the --spacing/--resample options (checks.RANGES["spacing"], refused) and the quality
 warning (profiles.quality.spacing_warnings).  The bounds are the documented ones
 (docs/options.md); the behaviour at each bound is that of before the table.
@@ -19,8 +19,8 @@ from jointride.checks import RANGES, SPACING_LEVELS
 from jointride.cli.profiles import iri_command
 from jointride.errors import FormatError
 from jointride.io import read_profile
-from jointride.io.text import SPACING_RANGE_M
-from jointride.io.text import check_spacing as file_check
+from jointride.io.limits import SPACING_RANGE_M
+from jointride.io.limits import check_spacing as file_check
 from jointride.profiles import quality
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"

@@ -380,7 +380,7 @@ class SpacingLevel:
 
 
 #: The one table of plausible sample intervals [m], three nested levels:
-#: ``"file"`` (a file's interval outside is refused, :func:`jointride.io.text.check_spacing`),
+#: ``"file"`` (a file's interval outside is refused, :func:`jointride.io.limits.check_spacing`),
 #: ``"option"`` (``--spacing``/``--resample`` outside are refused, :data:`RANGES` ``["spacing"]``)
 #: and ``"warning"`` (a profile outside is processed with a quality warning,
 #: :func:`jointride.profiles.quality.spacing_warnings`).

@@ -311,7 +311,7 @@ class IriJob:
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
-        from .batch import _type_name
+        from .batch.results import _type_name
         from .profiles.reports import roughness_report
         from .units import to_us
 
@@ -576,7 +576,7 @@ class FaultsJob:
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
-        from .batch import _type_name
+        from .batch.results import _type_name
         from .profiles.records import faults_record
 
         profile, out, names = _open_job_file(self, path)

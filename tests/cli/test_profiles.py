@@ -411,7 +411,7 @@ def test_memory_is_flat_in_the_number_of_files(tmp_path, monkeypatch) -> None:
         seen[len(seen)] = tracemalloc.get_traced_memory()[0]
         return res
 
-    monkeypatch.setattr(batch, "run_one", traced)
+    monkeypatch.setattr(batch.backends, "run_one", traced)  # what the serial back-end runs
     tracemalloc.start()
     try:
         res = CliRunner().invoke(iri_command, [*paths, "--no-psi", "--workers", "1", "--csv",

@@ -17,7 +17,7 @@ import numpy as np
 
 from jointride.errors import FormatError, InputError
 from jointride.io import read_erd, read_text, write_csv, write_erd
-from jointride.io.text import SPACING_RANGE_M
+from jointride.io.limits import SPACING_RANGE_M
 from jointride.profile import Profile
 
 #: Formats fuzzed. ``"pro"`` is added by the PRO reader when it exists (see

@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 import jointride
 from jointride.errors import FormatError
 from jointride.io import _fastparse as fp
-from jointride.io import read_erd, text
-from jointride.io.text import NA_TOKENS, read_block, write_rows
+from jointride.io import blocks as text
+from jointride.io import read_erd
+from jointride.io.blocks import NA_TOKENS, read_block, write_rows
 
 DATA = Path(__file__).parent / "data"
 EXAMPLE = Path(jointride.__file__).parent / "data" / "example_jcp.erd"

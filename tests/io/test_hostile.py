@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from jointride.errors import FormatError, InputError
+from jointride.io import blocks as text_module
 from jointride.io import read_erd, read_profile, read_text, write_csv, write_erd
-from jointride.io import text as text_module
 from jointride.profile import Profile
 
 HEADER = (
@@ -242,7 +242,7 @@ def test_memory_is_the_values_plus_one_chunk(tmp_path, monkeypatch) -> None:
 
 def _legacy_csv(profile: Profile, path) -> None:
     """A CSV in the earlier layout: metadata in ``#`` comment lines, no sidecar (still read)."""
-    from jointride.io.text import sidecar_path
+    from jointride.io.sidecar import sidecar_path
 
     write_csv(profile, path)
     side = Path(sidecar_path(path))

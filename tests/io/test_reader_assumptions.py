@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 
 from jointride import read_profile
 from jointride.errors import FormatError, InputError
-from jointride.io.text import decimal_comma, read_text
+from jointride.io.decimal import decimal_comma
+from jointride.io.text import read_text
 from jointride.profiles.quality import quality_report, reading_notes
 from jointride.profiles.segments import channel_iri
 

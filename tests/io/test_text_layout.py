@@ -15,7 +15,7 @@ from hypothesis.extra.numpy import arrays
 
 from jointride.errors import FormatError, InputError
 from jointride.io import header_iri, read_profile, read_text, write_csv, write_erd
-from jointride.io.text import sidecar_path
+from jointride.io.sidecar import sidecar_path
 from jointride.profile import Profile
 from jointride.standards import e1926
 

@@ -194,7 +194,7 @@ def test_long_profile_survey_and_explanation_are_linear():
     (tracemalloc) against the data."""
     import tracemalloc
 
-    from jointride.jit import warm_up
+    from jointride.batch import warm_up
     from jointride.model.joints import steady_state_iri
     from jointride.model.tire import DEFAULT_CONTACT_LENGTH
     from jointride.profiles.jerk import jerk_psi

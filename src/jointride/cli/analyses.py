@@ -195,7 +195,7 @@ class ChannelJob:
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
-        from ..batch import _type_name
+        from ..batch.results import _type_name
 
         profile, out, names = _open_job_file(self, path)
         results = [self.analyse(profile, name) for name in names]

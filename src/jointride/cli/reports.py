@@ -179,7 +179,7 @@ def _write_reports(xlsx: str | None, workbook: Any, pdf: str | None, pdf_bytes: 
     """Run ``workbook(xlsx)`` and write ``pdf_bytes()`` to ``pdf`` (atomically), each only
     when asked; one line per output that could not be written (exit 3)."""
     from ..atomic import atomic_write_bytes
-    from ..batch import _type_name
+    from ..batch.results import _type_name
     from ..errors import InputError
 
     errors = []

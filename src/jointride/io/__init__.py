@@ -23,7 +23,8 @@ from ..profile import Profile
 from .erd import read_erd, write_erd
 from .header import header_iri
 from .pro import is_pro, read_pro, write_pro
-from .text import check_regular_file, read_text, write_csv
+from .safety import check_regular_file
+from .text import read_text, write_csv
 from .units import canonical_unit, length_factor
 
 __all__ = [
@@ -84,14 +85,14 @@ def is_erd(path: str | os.PathLike) -> bool:
 
 
 def _is_number(token: str) -> bool:
-    from .text import _is_number as number
+    from .columns import _is_number as number
 
     return number(token)
 
 
 def _row_tokens(line: str, sep: str | None) -> list[str]:
     """The fields of a line split at ``sep`` (None: runs of whitespace)."""
-    from .text import _tokens
+    from .blocks import _tokens
 
     return _tokens(line, sep)
 
@@ -131,7 +132,7 @@ def detect_format(path: str | os.PathLike, delimiter: str | None = None) -> str:
         (binary data, free text, a table whose first data row is not numeric).
     """
     src = str(path)
-    from .text import HEADER_LINE_LIMIT
+    from .safety import HEADER_LINE_LIMIT
 
     with open(path, "rb") as handle:
         head = handle.read(_SNIFF_BYTES)
@@ -172,7 +173,7 @@ def detect_format(path: str | os.PathLike, delimiter: str | None = None) -> str:
             if s.strip() and not s.lstrip().startswith("#")]
     if not rows:
         raise FormatError(src, None, "no data: the file is empty or only comments")
-    from .text import _sniff
+    from .columns import _sniff
 
     # as read_text does: the first row's separator holds for all rows
     sep = delimiter if delimiter is not None else _sniff(rows[0][1])
@@ -184,7 +185,7 @@ def detect_format(path: str | os.PathLike, delimiter: str | None = None) -> str:
     data = _row_tokens(rows[1][1], sep)
     if _same_width(data, toks) and all(_is_number(t) for t in data):
         return "text"
-    from .text import decimal_comma
+    from .decimal import decimal_comma
 
     if delimiter is None and decimal_comma(path) is not None:  # 0;-2,668;-2,708
         return "text"

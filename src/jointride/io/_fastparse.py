@@ -44,7 +44,7 @@ import numpy as np
 from numba import prange
 from numpy.typing import NDArray
 
-from ..standards._kernel import PARALLEL_LOCK
+from ..jit import PARALLEL_LOCK
 
 #: Exact powers of ten 10**0 .. 10**22 (all representable in float64). [-]
 _POW10 = np.array([10.0**k for k in range(23)])
@@ -55,7 +55,7 @@ _FAST, _SLOW, _NA, _BAD = 0, 1, 2, 3
 #: Chunk size target of the parallel parser. [byte]
 _CHUNK = 1 << 20
 #: The lock of every parallel kernel launch (see
-#: :data:`jointride.standards._kernel.PARALLEL_LOCK`): the parser's kernels release the GIL.
+#: :data:`jointride.jit.PARALLEL_LOCK`): the parser's kernels release the GIL.
 _PARALLEL = PARALLEL_LOCK
 
 

@@ -40,23 +40,14 @@ from typing import Any
 
 import numpy as np
 
+from ..atomic import atomic_write
 from ..errors import FormatError, InputError
 from ..profile import Profile
+from .blocks import _LONE_CR, ELEVATION_DIGITS, finite_number, line_limit, read_block
+from .blocks import write_rows as _pandas_rows
 from .header import iri_fields
-from .text import (
-    _LONE_CR,
-    ELEVATION_DIGITS,
-    atomic_write,
-    check_spacing,
-    check_start,
-    data_end,
-    finite_number,
-    line_limit,
-    open_regular,
-    read_block,
-    read_header_line,
-)
-from .text import write_rows as _pandas_rows
+from .limits import check_spacing, check_start
+from .safety import data_end, open_regular, read_header_line
 from .units import canonical_unit, length_factor
 
 #: Keywords whose values are one 8-character field per channel.
@@ -347,7 +338,7 @@ def read_erd(
 def write_rows(handle: Any, values: Any, digits: int, sep: str = " ") -> None:
     """Write a 2-D array as ``"%.{digits}g"`` text rows, NaN as ``NaN``.
 
-    The text is byte for byte that of :func:`jointride.io.text.write_rows` (pandas);
+    The text is byte for byte that of :func:`jointride.io.blocks.write_rows` (pandas);
     for 1 <= digits <= 15 it is formatted by compiled code in parallel
     (:func:`jointride.io._fastparse.format_rows`, ~20x faster), otherwise by pandas.
 
@@ -475,4 +466,5 @@ def write_erd(
         handle.write("\n".join(lines) + "\n")
         write_rows(handle, data, digits, sep=" ")
 
-    atomic_write(path, write)
+    with atomic_write(path, "w", encoding="latin-1", newline="\n") as handle:
+        write(handle)

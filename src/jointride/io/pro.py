@@ -49,17 +49,8 @@ from numpy.typing import NDArray
 
 from ..errors import FormatError, InputError
 from ..profile import Profile
-from .text import (
-    _LONE_CR,
-    _last_newline,
-    _too_long,
-    _truncated,
-    data_end,
-    ends_with_line_end,
-    line_limit,
-    open_regular,
-    read_header_line,
-)
+from .blocks import _LONE_CR, _last_newline, _too_long, _truncated, line_limit
+from .safety import data_end, ends_with_line_end, open_regular, read_header_line
 from .units import canonical_unit, length_factor
 
 #: Record names of lines 1 and 2 (a letter prefix and a version digit, e.g. HEAD3, CMET3).
@@ -83,7 +74,7 @@ _N_HEADER = 5
 _N_GPS = len(GPS_FIELDS)
 
 #: Bytes of the data block parsed at a time (whole lines). [byte]  The text readers
-#: stream 16 MiB (:data:`jointride.io.text.STREAM_BYTES`) through the compiled parser;
+#: stream 16 MiB (:data:`jointride.io.blocks.STREAM_BYTES`) through the compiled parser;
 #: PRO rows come in two widths, which that parser does not take, so each chunk goes to
 #: pandas, whose tokenizer holds about 250 bytes per row of 8 fields while it works
 #: (16 MiB of 11-byte rows: about 380 MB; 256 KiB: about 6 MB).  Measured under load on

@@ -935,7 +935,7 @@ def _distance_column_name(profile: Any) -> str | None:
     The column that is no channel (the one named like a distance if several are not),
     or None when that cannot be told (a file without a header row has numbered columns).
     """
-    from ..io.text import DISTANCE_NAMES, base_name
+    from ..io.columns import DISTANCE_NAMES, base_name
 
     meta = getattr(profile, "metadata", {}) or {}
     columns = [str(c) for c in meta.get("columns") or []]

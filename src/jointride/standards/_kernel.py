@@ -54,13 +54,13 @@ path (the compiled kernels).
 
 from __future__ import annotations
 
-import os
 import sys
-import threading
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
+
+from ..jit import PARALLEL_LOCK, announce_compile, force_compiled, jit_forced
 
 # ``LANES``, the interleaved chunks per thread (SIMD lanes x independent chains), is
 # chosen for the host's vector width by :func:`jointride.standards._kernel_jit.host_lanes`
@@ -78,13 +78,6 @@ MIN_CHUNK_WARMUPS = 8
 JIT_MIN_INTERVALS = 1 << 18
 #: Steps per block of the numpy path. [-]
 BLOCK = 64
-#: Numeric blocks of profile files at least this long are parsed by the compiled
-#: parser even when it must be compiled first. [B]
-PARSE_JIT_MIN_BYTES = 64 << 20
-#: ... at least this long when it is in the disk cache (loading numba and the parser
-#: costs about as much as the reference parser on a few MB). [B]
-PARSE_CACHED_MIN_BYTES = 4 << 20
-
 _FM = {"contract"}
 
 
@@ -107,177 +100,6 @@ def __getattr__(name: str) -> Any:
         if hasattr(jit, name):
             return getattr(jit, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-_ANNOUNCED: set[str] = set()
-#: Serialises the launches of every parallel (``prange``) kernel of the project across
-#: threads (E1926, jerk, and the parser in :mod:`jointride.io._fastparse`): numba's
-#: ``workqueue`` threading layer, the one left when neither OpenMP nor TBB loads, aborts
-#: the process on concurrent launches (the parser releases the GIL, so a parse and another
-#: parallel kernel could otherwise start together, e.g. in the web app's threads). A launch
-#: uses every core already, so waiting costs nothing.
-PARALLEL_LOCK = threading.Lock()
-#: (kernel name, cheap argument key) pairs known to have machine code: the check of
-#: :func:`_is_compiled` (numba.typeof of every argument) runs once per kind of call.
-_READY: set[tuple] = set()
-
-
-def _args_key(args: tuple) -> tuple:
-    """What numba's type of each argument depends on, cheaply (arrays: dtype, ndim, layout)."""
-    return tuple(
-        (a.dtype.str, a.ndim, a.flags.c_contiguous, a.flags.f_contiguous, a.flags.writeable,
-         a.flags.aligned) if isinstance(a, np.ndarray) else type(a)
-        for a in args
-    )
-
-
-def _is_compiled(disp: Any, args: tuple) -> bool:
-    """True if ``disp`` has machine code for ``args`` in memory or in its disk cache.
-
-    Reads numba's cache index (an internal API: any failure counts as "not cached",
-    which only means the numpy path or an announced compilation).
-    """
-    try:
-        import numba
-
-        sig = tuple(numba.typeof(a) for a in args)
-        if sig in disp.overloads:
-            return True
-        cache = disp._cache
-        index = cache._cache_file._load_index()
-        magic = disp.targetctx.codegen().magic_tuple()
-        return any(key[0] == sig and key[1] == magic for key in index)
-    except Exception:
-        return False
-
-
-def has_compiled_code(disp: Any) -> bool:
-    """True if a numba dispatcher has machine code in memory or in its disk cache.
-
-    Any signature for this machine counts (for kernels always called with the same
-    types, such as the file parser).  Internal numba API: a failure counts as "no".
-
-    Parameters
-    ----------
-    disp : numba dispatcher
-        The compiled kernel.
-
-    Returns
-    -------
-    bool
-    """
-    try:
-        if disp.overloads:
-            return True
-        index = disp._cache._cache_file._load_index()
-        magic = disp.targetctx.codegen().magic_tuple()
-        return any(key[1] == magic for key in index)
-    except Exception:
-        return False
-
-
-#: Set by :func:`compile_kernels` while it compiles: ``True`` forces the compiled kernels.
-_FORCE: bool | None = None
-
-
-class compiled_engine:  # noqa: N801 - used as a context manager, like a function
-    """Within ``with compiled_engine():`` the compiled kernels run for every length.
-
-    For batches: loading the compiled kernels once per process costs less than the
-    numpy path on many short profiles, and the batch driver uses this wherever a file
-    runs (in this process, a worker or a Dask worker), so a batch gives the same bits
-    whatever the number of workers. ``JOINTRIDE_JIT=0`` still wins (the numpy path).
-    """
-
-    def __enter__(self) -> compiled_engine:
-        global _FORCE
-        self._old = _FORCE
-        if os.environ.get("JOINTRIDE_JIT", "") != "0":
-            _FORCE = True
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        global _FORCE
-        _FORCE = self._old
-
-
-def jit_forced() -> bool | None:
-    """``True``/``False`` when compiled kernels are forced on/off (:func:`compile_kernels`,
-    ``JOINTRIDE_JIT=1``/``0``), else None (the automatic choice).
-
-    Returns
-    -------
-    bool or None
-    """
-    if _FORCE is not None:
-        return _FORCE
-    env = os.environ.get("JOINTRIDE_JIT", "")
-    return (env == "1") if env in ("0", "1") else None
-
-
-def use_compiled_parser(size: int) -> bool:
-    """Whether a numeric block of ``size`` bytes goes to the compiled parser.
-
-    Yes when forced (:func:`jit_forced`), for blocks of :data:`PARSE_JIT_MIN_BYTES`
-    or more, when the parser module is already imported in this process (by
-    :func:`jointride.jit.warm_up`, a long file, the ERD writer or a caller that uses it
-    directly),
-    or for blocks of :data:`PARSE_CACHED_MIN_BYTES` or more when it is in the disk
-    cache; otherwise the reference (pandas) parser reads the block, with the same values.
-
-    Parameters
-    ----------
-    size : int
-        Length of the numeric block. [bytes]
-
-    Returns
-    -------
-    bool
-    """
-    forced = jit_forced()
-    if forced is not None:
-        return forced
-    if size >= PARSE_JIT_MIN_BYTES or "jointride.io._fastparse" in sys.modules:
-        return True
-    if size < PARSE_CACHED_MIN_BYTES:
-        return False
-    from ..io import _fastparse
-
-    return all(has_compiled_code(d) for d in (_fastparse._parse_chunk, _fastparse._parse_all))
-
-
-def announce_compile(disp: Any, what: str, args: tuple | None = None) -> None:
-    """One line on stderr before a one-time compilation of ``disp`` (for ``args``).
-
-    Parameters
-    ----------
-    disp : numba dispatcher
-        The kernel about to be compiled.
-    what : str
-        What it is, for the message (``"E1926 kernel"``, ``"profile parser"``).
-    args : tuple, optional
-        The call's arguments (their types select the signature); default any signature.
-    """
-    if what in _ANNOUNCED:
-        return
-    key = (what, None if args is None else _args_key(args))
-    if key in _READY:
-        return
-    if (args is None and has_compiled_code(disp)) or (
-        args is not None and _is_compiled(disp, args)
-    ):
-        _READY.add(key)
-        return
-    _ANNOUNCED.add(what)
-    try:
-        where = str(disp._cache._cache_path)
-    except Exception:
-        where = os.environ.get("NUMBA_CACHE_DIR") or "numba's cache directory"
-    print(
-        f"jointride: compiling the {what} kernel for this machine (once; cached in {where})",
-        file=sys.stderr,
-        flush=True,
-    )
 
 
 def _use_jit(n: int, engine: str, probe: Any = None) -> bool:
@@ -309,7 +131,7 @@ def compile_kernels(elevation: Any, dx: float, jerk_models: list[tuple]) -> None
     column of ``elevation`` (a strided and a contiguous one: both layouts of real
     calls) and the jerk kernels on each model of ``jerk_models``
     (:func:`jointride.profiles.jerk._jerk_setup` tuples, one per column), with the
-    compiled engine forced.  :func:`jointride.jit.warm_up` calls it.
+    compiled engine forced.  :func:`jointride.batch.warm_up` calls it.
 
     Parameters
     ----------
@@ -320,11 +142,9 @@ def compile_kernels(elevation: Any, dx: float, jerk_models: list[tuple]) -> None
     jerk_models : list of tuple
         The jerk simulation's inputs, one per channel.
     """
-    global _FORCE
     from . import e1926
 
-    old, _FORCE = _FORCE, True
-    try:
+    with force_compiled():
         st, pr = e1926.transition_matrices(dx)
         for y, model in zip((elevation[:, 0], np.ascontiguousarray(elevation[:, 1])),
                             jerk_models, strict=True):
@@ -342,8 +162,6 @@ def compile_kernels(elevation: Any, dx: float, jerk_models: list[tuple]) -> None
             z, dtf, phi, f0, f1, c, d, e, x0, gam = model
             with PARALLEL_LOCK:
                 jit._jerk_chunked(z, dtf, phi, f0, f1, c, d, e, x0, gam, 1, 1, 8)
-    finally:
-        _FORCE = old
 
 
 # ---------------------------------------------------------------------------

@@ -19,10 +19,11 @@ World Bank Technical Paper 46):
 Functions here work on one profile held as a NumPy array; the fast kernels in
 :mod:`jointride.standards._kernel` give the same numbers at memory speed.  This
 module is the one public door to them: :func:`abs_rate_sum`,
-:func:`abs_rate_block_sums`, :func:`jerk_square_sum`, :func:`jerk_loop` and the
-parser switches are imported from here, never from ``_kernel`` (which compiles with
-numba on first use only).  Compiling everything ahead of a batch is
-:func:`jointride.jit.warm_up`, the JIT policy's module.
+:func:`abs_rate_block_sums`, :func:`jerk_square_sum` and :func:`jerk_loop` are
+imported from here, never from ``_kernel`` (which compiles with numba on first use
+only).  The switches (``JOINTRIDE_JIT``, the compiled engine, the parallel lock, the
+parser's switch) are the JIT policy's module, :mod:`jointride.jit`; compiling
+everything ahead of a batch is :func:`jointride.batch.warm_up`.
 """
 
 from __future__ import annotations
@@ -43,11 +44,7 @@ from ._kernel import (  # noqa: F401  (the public door to the kernels, module no
     _use_jit,
     abs_rate_block_sums,
     abs_rate_sum,
-    announce_compile,
-    compiled_engine,
     jerk_square_sum,
-    jit_forced,
-    use_compiled_parser,
 )
 from .quarter_car import PRESETS, QuarterCar, get_vehicle, state_space
 
