@@ -221,7 +221,9 @@ def main() -> None:
         worker()
         return
     from fuzz_mutations import HOSTILE_TOKENS, KINDS, mutate, seed_files
+    from machine import describe
 
+    print(describe(llvm=False), flush=True)
     tmp = Path(tempfile.mkdtemp(prefix="jointride-fuzz-run-"))
     seeds = seed_files(tmp / "seeds")
     seeds.update(_pro_seeds(tmp / "seeds"))
