@@ -5,7 +5,9 @@ and as exported by a spreadsheet, whitespace text; PRO when ``jointride.io.pro``
 exists) changed by one mutation of ``tests/io/fuzz_mutations.py`` (bytes flipped,
 cut at a random byte or at a line end, lines deleted / duplicated / swapped, a value
 or header field replaced by a hostile token, a byte-order mark, a line of megabytes,
-blank lines, other line ends; or two or three of these stacked). Half the files
+blank lines, other line ends, a DOS end-of-file mark (Ctrl-Z), decimal commas, a
+comment line of 64 KiB or more first, the whole file gzip-compressed (read through
+``read_profile``, whatever its name); or two or three of these stacked). Half the files
 are read with ``STREAM_BYTES`` of 256 or 4096 bytes, so that the streaming
 reader's chunk boundaries fall inside them. Each file is read in a worker
 subprocess with a
@@ -129,8 +131,14 @@ def worker() -> None:
 
 def _same_as_reference(path: Path, reader, stream_bytes: int, text_module) -> str:
     """"" if the read equals the default-chunk read and the pandas reference path."""
+    import gzip
+
     import numpy as np
 
+    if path.read_bytes()[:2] == b"\x1f\x8b":  # compared on the decompressed file
+        plain = path.with_name("plain_" + path.name)
+        plain.write_bytes(gzip.decompress(path.read_bytes()))
+        path = plain
     got = reader(path).elevation
     saved = text_module.STREAM_BYTES, text_module._FAST_SEPS
     try:
