@@ -915,6 +915,9 @@ class FileOutput:
     parquet : str or None
         Set where the worker wrote the file's Parquet parts itself
         (:class:`WritingParquet`): ``""`` when written, else why not; None otherwise.
+    survey : dict of str to str
+        The title and survey date of the file's header
+        (:func:`jointride.export.collect.survey_header`), for the reports.
     """
 
     n_samples: int = 0
@@ -927,6 +930,7 @@ class FileOutput:
     notes: list[str] = field(default_factory=list)
     reports: dict[str, bytes] = field(default_factory=dict)
     parquet: str | None = None
+    survey: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -190,12 +190,14 @@ def _open_job_file(job: Any, path: str) -> tuple[Any, Any, list[str]]:
     The output is a :class:`jointride.batch.FileOutput` holding the unit notes.
     """
     from .batch import FileOutput, check_input_file
+    from .export.collect import survey_header
     from .io import read_profile
 
     profile = _read(path, job.cwd, job.file_units, check_input_file, read_profile)
     if path in dict(getattr(job, "shown", ())):  # the web app's uploads: the user's name
         profile.source = dict(job.shown)[path]
-    return profile, FileOutput(notes=_unit_note_lines(profile)), _select(profile, job.channels)
+    out = FileOutput(notes=_unit_note_lines(profile), survey=survey_header(profile.metadata))
+    return profile, out, _select(profile, job.channels)
 
 
 

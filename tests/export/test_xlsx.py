@@ -56,7 +56,7 @@ def test_iri_workbook_holds_the_json_values(files, tmp_path) -> None:
     assert res.exit_code == 0, res.output
     doc = json.loads(res.stdout)
     sheets = pd.read_excel(book, sheet_name=None)
-    assert {"summary", "files", "channels", "segments", "localized roughness", "PSI",
+    assert {"results", "run", "notes", "files", "channels", "segments", "localized roughness", "PSI",
             "warnings", "plots"} <= set(sheets)
     seg = sheets["segments"]
     json_segs = [s for f in doc["files"] for s in f["segments"]]
@@ -85,7 +85,7 @@ def test_iri_workbook_us_units(files, tmp_path) -> None:
     # 0.1 mi = 528 ft segments by default with --units us, ends on the sample grid
     # (within one 25 mm = 0.082 ft interval)
     assert seg["end [ft]"].iloc[0] == pytest.approx(528.0, abs=0.025 / 0.3048)
-    summary = pd.read_excel(book, sheet_name="summary")
+    summary = pd.read_excel(book, sheet_name="run")
     assert summary.loc[summary["item"] == "units", "value"].item().startswith("US customary")
 
 
@@ -132,8 +132,8 @@ def test_faults_workbook_holds_the_json_joints(files, tmp_path) -> None:
     ch = sheets["channels"].set_index("channel")
     # the synthetic faults: 3 mm on the left path, 2 mm on the right (0.3 mm: the
     # measurement's noise and curl bias on this 240 m profile)
-    assert ch.loc["left", "mean abs fault [mm]"] == pytest.approx(3.0, abs=0.3)
-    assert ch.loc["right", "mean abs fault [mm]"] == pytest.approx(2.0, abs=0.3)
+    assert ch.loc["left", "mean |fault| [mm]"] == pytest.approx(3.0, abs=0.3)
+    assert ch.loc["right", "mean |fault| [mm]"] == pytest.approx(2.0, abs=0.3)
     sec = sheets["sections"]
     assert same(sec["MRI [m/km]"].tolist(), [s["mri_m_per_km"]
                                              for s in rec["sections"]["sections"]])
@@ -158,7 +158,7 @@ def test_compare_and_sweep_workbooks(files, tmp_path) -> None:
                "--xlsx", str(book)])
     assert res.exit_code == 0, res.output
     rows = json.loads(res.stdout)["rows"]
-    sweep = pd.read_excel(book, sheet_name="sweep")
+    sweep = pd.read_excel(book, sheet_name="results")
     assert same(sweep["fault [in]"].tolist(), [r["fault_in"] for r in rows])
     assert sweep["fault [in]"].tolist() == pytest.approx([0.0, 2 / 25.4, 4 / 25.4], rel=1e-12)
     assert same(sweep["PSI total [0-5 scale]"].tolist(), [r["psi_total"] for r in rows])

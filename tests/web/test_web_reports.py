@@ -37,13 +37,13 @@ def example_bytes():
 
 
 def sheet_values(data_or_path):
-    """Every sheet's cell values; the summary's time of writing left out (it differs)."""
+    """Every sheet's cell values; the run sheet's time of writing left out (it differs)."""
     wb = load_workbook(io.BytesIO(data_or_path) if isinstance(data_or_path, bytes)
                        else data_or_path)
     out = {}
     for ws in wb.worksheets:
         rows = [list(r) for r in ws.iter_rows(values_only=True)]
-        if ws.title == "summary":
+        if ws.title == "run":
             rows = [r for r in rows if r[0] != "written (UTC)"]
         out[ws.title] = (rows, len(ws._images))
     return out

@@ -400,7 +400,7 @@ def _drive(
                 except (OSError, InputError) as exc:
                     out_fail(target, exc, res.path)
             if book is not None:
-                book.add(res.path, out.record, out.files)
+                book.add(res.path, out.record, out.files, out.survey)
             for dataset in [d for d in csvs if d in out.tables]:
                 try:
                     csvs[dataset].write(out.tables[dataset])

@@ -870,7 +870,7 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
         if out.output_errors:
             raise OptionError(f"{up.name}: {'; '.join(out.output_errors)}", "files")
         if kind == "xlsx":
-            book.add(up.name, out.record, out.files)
+            book.add(up.name, out.record, out.files, out.survey)
         else:
             pdfs.append((f"{_stem(up.name, used)}.pdf", out.reports["pdf"]))
     media, suffix = REPORT_KINDS[kind]
