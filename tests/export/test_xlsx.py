@@ -250,3 +250,164 @@ def test_a_column_of_nulls_keeps_its_unit(tmp_path) -> None:
     write_workbook(out, {"t": Table([{"channel": "L", "iri_reference_m_per_km": None}])})
     ws = load_workbook(out)["t"]
     assert [c.value for c in ws[1]] == ["channel", "IRI reference [m/km]"]
+
+
+# ----------------------------------------------------------------- the results sheet first
+
+EXAMPLE = "src/jointride/data/example_jcp.erd"
+
+#: 23 CFR 490.313(b)(1) IRI and (b)(3) faulting bands as the regulation states them
+#: (in/mi, in), and the exact conversions (NIST SP 811).
+IRI_GOOD, IRI_POOR, FAULT_GOOD, FAULT_POOR = 95.0, 170.0, 0.10, 0.15
+IN_PER_MI_PER_M_PER_KM = 1609.344 / 1000.0 / 0.0254
+
+
+def rating(value, good, poor):
+    return "good" if value < good else ("fair" if value <= poor else "poor")
+
+
+def header_field(path, keyword):
+    """A keyword's value read straight from the ERD file's text (not through jointride)."""
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith(keyword):
+                return line[8:].strip()
+            if line.startswith("END"):
+                return None
+
+
+def table_of(ws):
+    header = [c.value for c in ws[1]]
+    rows = [dict(zip(header, r)) for r in ws.iter_rows(min_row=2, values_only=True)]
+    return header, rows
+
+
+@pytest.mark.parametrize("units", ["si", "us"])
+def test_faults_results_sheet_is_the_json(tmp_path, units) -> None:
+    book = tmp_path / "f.xlsx"
+    res = run(["faults", EXAMPLE, "--json", "--units", units, "--section-length", "0.1mi",
+               "--xlsx", str(book)])
+    assert res.exit_code == 0, res.output
+    (rec,) = json.loads(res.stdout)["files"]
+    wb = load_workbook(book)
+    assert wb.sheetnames[0] == "results" and wb.active.title == "results"
+    # metadata after the results and the tables
+    assert wb.sheetnames.index("run") > wb.sheetnames.index("notes") > 1
+    ws = wb["results"]
+    header, rows = table_of(ws)
+    lu, iu, fu = ("m", "m/km", "mm") if units == "si" else ("ft", "in/mi", "in")
+    lk, ik, fk = ("_m", "_m_per_km", "_mm") if units == "si" else ("_ft", "_in_per_mi", "_in")
+    assert header[:8] == ["source", "title", "survey date", "channel", f"length [{lu}]",
+                          f"IRI [{iu}]", "IRI rating", "PSI [0-5 scale]"]
+    assert f"mean |fault| [{fu}]" in header and "faulting rating" in header
+    title, date = header_field(EXAMPLE, "TITLE"), header_field(EXAMPLE, "SURVDATE")
+    to_in_per_mi = IN_PER_MI_PER_M_PER_KM if units == "si" else 1.0
+    to_in = 1 / 25.4 if units == "si" else 1.0
+    for row, (name, ch) in zip(rows, rec["channels"].items()):
+        assert (row["title"], row["survey date"], row["channel"]) == (title, date, name)
+        iri = ch["model"][f"iri_measured{ik}"]
+        assert same([row[f"IRI [{iu}]"], row["PSI [0-5 scale]"], row[f"mean |fault| [{fu}]"],
+                     row[f"length [{lu}]"]],
+                    [iri, ch["model"]["psi_measured"], ch[f"mean_abs_fault{fk}"],
+                     ch[f"length{lk}"]])
+        assert row["joints [count]"] == ch["n_joints"]
+        assert row["IRI rating"] == rating(iri * to_in_per_mi, IRI_GOOD, IRI_POOR)
+        fault_in = round(ch[f"mean_abs_fault{fk}"] * to_in, 2)  # 490.311(b)(4)(iii)
+        assert row["faulting rating"] == rating(fault_in, FAULT_GOOD, FAULT_POOR)
+    both = rows[2]
+    left, right = rec["channels"].values()
+    mri = (left["model"][f"iri_measured{ik}"] + right["model"][f"iri_measured{ik}"]) / 2
+    assert both["channel"].startswith("MRI")
+    assert both[f"IRI [{iu}]"] == pytest.approx(mri, rel=1e-14)
+    assert both["IRI rating"] == rating(mri * to_in_per_mi, IRI_GOOD, IRI_POOR)
+    secs = rec["sections"]["sections"]
+    counts = [sum(s["iri_rating"] == c for s in secs) for c in ("good", "fair", "poor")]
+    assert both["IRI ratings of the sections"] == "{} good, {} fair, {} poor".format(*counts)
+    # number formats: the precision each unit carries; the cells keep the full double
+    fmt = {h: ws.cell(row=2, column=j + 1).number_format for j, h in enumerate(header)}
+    assert fmt[f"IRI [{iu}]"] == ("0.00" if units == "si" else "0.0")
+    assert fmt[f"mean |fault| [{fu}]"] == ("0.0" if units == "si" else "0.000")
+    assert fmt["PSI [0-5 scale]"] == "0.00" and fmt["joints [count]"] == "0"
+    assert ws.cell(row=2, column=header.index(f"IRI [{iu}]") + 1).data_type == "n"
+
+
+def test_conventions_are_stated_once_and_columns_explained(tmp_path) -> None:
+    book = tmp_path / "f.xlsx"
+    res = run(["faults", EXAMPLE, "--json", "--xlsx", str(book)])
+    assert res.exit_code == 0, res.output
+    (rec,) = json.loads(res.stdout)["files"]
+    wb = load_workbook(book)
+    for ws in wb.worksheets:
+        if ws.title in ("notes", "run", "plots"):
+            continue
+        header = [c.value for c in ws[1]]
+        assert "sign" not in header, ws.title
+        # no jargon left from the record keys
+        for jargon in ("IRI smoothed folded", "IRI joints rule", "periodicity null",
+                       "n slabs", "abs fault"):
+            assert not any(jargon in str(h) for h in header), (ws.title, jargon)
+    _, notes = table_of(wb["notes"])
+    sign = [n for n in notes if n["record key (--json)"] == "sign"]
+    assert len(sign) == 1 and sign[0]["meaning"] == rec["channels"]["LWP"]["sign"]
+    model = {n["column"]: n for n in notes if n["sheet"] == "joint model"}
+    assert "random-fault rule" in model["IRI from the faults, random-fault rule [m/km]"][
+        "meaning"]
+    assert model["IRI with the steps removed [m/km]"]["record key (--json)"] == \
+        "iri_smoothed_direct_m_per_km"
+    # every column of every table is in the notes with its record key
+    for ws in wb.worksheets:
+        if ws.title in ("notes", "run", "plots"):
+            continue
+        listed = {n["column"] for n in notes if n["sheet"] == ws.title}
+        assert {c.value for c in ws[1]} <= listed, ws.title
+
+
+def test_number_format_shows_what_the_value_carries() -> None:
+    assert xlsx.number_format("iri_m_per_km", [1.23456]) == "0.00"
+    assert xlsx.number_format("iri_in_per_mi", [88.4], "us") == "0.0"
+    assert xlsx.number_format("fault_mm", [2.0327]) == "0.0"
+    assert xlsx.number_format("n_joints", [3, 4]) == "0"
+    # a model output of 1e-5 m/km: two significant digits, not 0.00
+    fmt = xlsx.number_format("iri_increase_m_per_km", [1.2e-5, 3.4e-5])
+    assert f"{3.4e-5:.{len(fmt) - 2}f}" == "0.000034"
+    assert xlsx.number_format("x_m", [1e-12]) == "0.00E+00"
+
+
+def test_iri_us_and_compare_and_sweep_results_first(files, tmp_path) -> None:
+    book = tmp_path / "i.xlsx"
+    res = run(["iri", files["paths"][0], "--json", "--units", "us", "--xlsx", str(book)])
+    (rec,) = json.loads(res.stdout)["files"]
+    header, rows = table_of(load_workbook(book)["results"])
+    assert [r["channel"] for r in rows] == ["left", "right", "MRI (left, right)"]
+    assert same([r["IRI [in/mi]"] for r in rows],
+                [rec["channels"]["left"]["iri_in_per_mi"],
+                 rec["channels"]["right"]["iri_in_per_mi"], rec["mri_in_per_mi"]])
+    assert same([rows[0]["PSI [0-5 scale]"]], [rec["psi"]["left"]["psi"]])
+    assert rows[0]["title"] is None  # a CSV file has no header title
+    book = tmp_path / "c.xlsx"
+    a, _ = files["paths"]
+    res = run(["compare", a, a, "--json", "--xlsx", str(book)])
+    doc = json.loads(res.stdout)
+    wb = load_workbook(book)
+    assert wb.sheetnames[0] == "results"
+    _, rows = table_of(wb["results"])
+    assert same([r["IRI [m/km]"] for r in rows],
+                [r["iri_m_per_km"] for c in doc["channels"] for r in c["runs"]])
+    assert [r["repeatability pass"] for r in rows] == [
+        c["repeatability_pass"] for c in doc["channels"] for _ in c["runs"]]
+    book = tmp_path / "s.xlsx"
+    res = run(["sweep", "joint-width", "--values", "10mm,30mm", "--pattern", "aligned",
+               "--json", "--xlsx", str(book)])
+    assert res.exit_code == 0, res.output
+    rows = json.loads(res.stdout)["rows"]
+    ws = load_workbook(book)["results"]
+    header = [c.value for c in ws[1]]
+    j = header.index("IRI increase [m/km]") + 1
+    got = [ws.cell(row=r + 2, column=j) for r in range(len(rows))]
+    assert same([c.value for c in got], [r["iri_increase_m_per_km"] for r in rows])
+    # aligned joints without a fault add some 1e-5 m/km: shown with two significant
+    # digits of the largest, not as 0.00
+    big = max(abs(r["iri_increase_m_per_km"]) for r in rows)
+    assert big < 1e-3
+    decimals = len(got[0].number_format) - 2
+    assert got[0].number_format.startswith("0.") and big * 10 ** decimals >= 10

@@ -307,7 +307,7 @@ def number_format(key: str, values: Sequence[Any], system: str = "si") -> str:
     Examples
     --------
     >>> number_format("iri_increase_m_per_km", [1.2e-5, 3.4e-5]), number_format("n_joints", [3])
-    ('0.0000000', '0')
+    ('0.000000', '0')
     """
     nums = [float(v) for v in values if _is_number(v) and math.isfinite(float(v))]
     if nums and all(isinstance(v, int) for v in values if _is_number(v)):
