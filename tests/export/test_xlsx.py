@@ -322,7 +322,7 @@ def test_faults_results_sheet_is_the_json(tmp_path, units) -> None:
     assert both["IRI rating"] == rating(mri * to_in_per_mi, IRI_GOOD, IRI_POOR)
     secs = rec["sections"]["sections"]
     counts = [sum(s["iri_rating"] == c for s in secs) for c in ("good", "fair", "poor")]
-    assert both["IRI ratings of the sections"] == "{} good, {} fair, {} poor".format(*counts)
+    assert both["sections by IRI"] == "{} good, {} fair, {} poor".format(*counts)
     # number formats: the precision each unit carries; the cells keep the full double
     fmt = {h: ws.cell(row=2, column=j + 1).number_format for j, h in enumerate(header)}
     assert fmt[f"IRI [{iu}]"] == ("0.00" if units == "si" else "0.0")

@@ -111,6 +111,45 @@ def fault_class(mean_abs_fault: float | None, units: str) -> str:
     return faulting_rating(faulting_metric(inches))
 
 
+def rating_note(units: str = "si") -> str:
+    """The rating bands in words, in both unit systems, for the reports.
+
+    Parameters
+    ----------
+    units : {"si", "us"}
+        The system named first.
+
+    Returns
+    -------
+    str
+        IRI and faulting bands of 23 CFR 490.313(b)(1) and (b)(3). [-]
+
+    Examples
+    --------
+    >>> rating_note("si")[:62]
+    'IRI good below 1.50 m/km (95 in/mi), poor above 2.68 m/km (170'
+    """
+    from ..profiles.sections import (
+        FAULT_GOOD_BELOW_IN,
+        FAULT_POOR_ABOVE_IN,
+        IRI_GOOD_BELOW_IN_PER_MI,
+        IRI_POOR_ABOVE_IN_PER_MI,
+    )
+
+    def iri(v: float) -> str:
+        si = f"{v / IN_PER_MI_PER_M_PER_KM:.2f} m/km"
+        return f"{v:.0f} in/mi ({si})" if units == "us" else f"{si} ({v:.0f} in/mi)"
+
+    def fault(v: float) -> str:
+        si = f"{v / IN_PER_M * MM_PER_M:.2f} mm"
+        return f"{v:.2f} in ({si})" if units == "us" else f"{si} ({v:.2f} in)"
+
+    return (f"IRI good below {iri(IRI_GOOD_BELOW_IN_PER_MI)}, poor above "
+            f"{iri(IRI_POOR_ABOVE_IN_PER_MI)} (23 CFR 490.313(b)(1)); faulting, the mean "
+            f"|fault| to 0.01 in, good below {fault(FAULT_GOOD_BELOW_IN)}, poor above "
+            f"{fault(FAULT_POOR_ABOVE_IN)} (490.313(b)(3)); fair between, limits included")
+
+
 def _count_ratings(rows: Sequence[Mapping[str, Any]], key: str) -> str | None:
     got = [str(r.get(key) or "") for r in rows]
     if not any(got):
@@ -293,4 +332,4 @@ class WorkbookCollector:
 
 
 __all__ = ["XLSX_PLOT_FILES", "WorkbookCollector", "fault_class", "iri_class", "key_results",
-           "survey_header"]
+           "rating_note", "survey_header"]

@@ -32,6 +32,7 @@ import io
 import math
 import textwrap
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from types import SimpleNamespace
 from typing import Any
 
@@ -50,15 +51,15 @@ PAGE_LENGTH = {"us": MI, "si": 1600.0}
 #: Buckets of the min/max envelope drawn per panel (2 points each).
 ENVELOPE_BUCKETS = 2000
 
-#: Text lines per page of the warnings and notes.
-LINES_PER_PAGE = 44
-
-#: Rows per page of a table page.
-ROWS_PER_PAGE = 28
+#: Lines of 8 pt text a text page holds below its title (table rows included).
+PAGE_LINES = 44
 
 #: Characters of 8 pt text across the page's width, less the cells' padding (table cells
 #: wrap at their share of it).
-LINE_CHARS = 140
+LINE_CHARS = 150
+
+#: Lines a table row may wrap to (longer cell text is cut with an ellipsis).
+MAX_CELL_LINES = 3
 
 
 def page_windows(start: float, end: float, units: str = "si") -> list[tuple[float, float]]:
@@ -134,12 +135,14 @@ def _window(x: NDArray[np.float64], a: float, b: float) -> slice:
     return slice(max(i - 1, 0), min(j + 1, x.size))
 
 
-def _page(title: str, footer: str, nrows: int = 1) -> tuple[Any, list[Any]]:
+def _page(title: str, nrows: int = 1) -> tuple[Any, list[Any]]:
+    """A plot page: the title at the top left, ``nrows`` axes, room for the footer."""
     from matplotlib.figure import Figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
 
-    fig = Figure(figsize=PAGE_SIZE, layout="constrained")
+    fig = Figure(figsize=PAGE_SIZE)
+    fig.set_layout_engine(ConstrainedLayoutEngine(rect=(0.0, 0.03, 1.0, 0.97)))
     fig.suptitle(title, fontsize=12, x=0.01, ha="left")
-    fig.text(0.99, 0.995, footer, ha="right", va="top", fontsize=7, color="0.4")
     axes = list(np.atleast_1d(fig.subplots(nrows, 1, squeeze=False)[:, 0]))
     return fig, axes
 
@@ -162,55 +165,297 @@ def _kv(record: Mapping[str, Any], si_key: str, units: str, digits: int = 3) -> 
     return _fmt(record.get(key), key_unit(key, units) or "", digits)
 
 
-def _table_page(pdf: Any, title: str, footer: str, header: Sequence[str],
-                rows: Sequence[Sequence[str]], note: str = "") -> int:
-    """Pages of a text table (``ROWS_PER_PAGE`` rows each); returns the pages written."""
-    chunks = [rows[i:i + ROWS_PER_PAGE] for i in range(0, len(rows), ROWS_PER_PAGE)] or [[]]
-    for k, chunk in enumerate(chunks):
-        fig, (ax,) = _page(title + (f" ({k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
-                           footer)
-        ax.axis("off")
-        if chunk:
-            n = len(header)
-            widths = [0.38, 0.62] if n == 2 else [1.0 / n] * n
-            chars = [max(8, int(LINE_CHARS * w * (8 if n <= 6 else 7) / 8)) for w in widths]
-            text = [["\n".join(textwrap.wrap(str(v), chars[j])[:3]) for j, v in enumerate(r)]
-                    for r in chunk]
-            tab = ax.table(cellText=text, colLabels=list(header), colWidths=widths,
-                           loc="upper left", cellLoc="left", colLoc="left")
-            tab.auto_set_font_size(False)
-            tab.set_fontsize(8 if len(header) <= 6 else 7)
-            tab.scale(1.0, 1.25)
-            cells = tab.get_celld()
-            for (r, _), cell in cells.items():
-                if r == 0:
-                    cell.set_text_props(fontweight="bold")
-                    cell.set_facecolor("0.9")
-                else:  # a row as high as its most wrapped cell
-                    lines = max(t.count("\n") + 1 for t in text[r - 1])
-                    cell.set_height(cell.get_height() * lines)
+@dataclass
+class Block:
+    """A piece of a text page: a heading, lines of text or a table.
+
+    Attributes
+    ----------
+    kind : {"heading", "title", "text", "table"}
+        ``title`` is the report's large first line, ``heading`` a bold one.
+    lines : list of str
+        The text (``heading``, ``title``, ``text``), wrapped to the page's width.
+    header : list of str
+        Column labels (``table``).
+    rows : list of list of str
+        Cells, each wrapped to its column's width (``table``).
+    widths : list of float
+        Share of the page's width of each column (``table``).
+    """
+
+    kind: str
+    lines: list[str] = field(default_factory=list)
+    header: list[str] = field(default_factory=list)
+    rows: list[list[str]] = field(default_factory=list)
+    widths: list[float] = field(default_factory=list)
+
+    def height(self) -> float:
+        """Lines the block takes on the page (a title 2, a table row its wrapped lines).
+
+        Returns
+        -------
+        float
+            Height in lines of 8 pt text. [lines]
+        """
+        if self.kind == "title":
+            return 2.0 * len(self.lines) + 0.5
+        if self.kind == "heading":
+            return 1.8
+        if self.kind == "text":
+            return float(len(self.lines)) + 0.4
+        return 1.0 + sum(_row_lines(r) for r in self.rows) + 0.6
+
+
+def _row_lines(row: Sequence[str]) -> int:
+    return max([c.count("\n") + 1 for c in row] or [1])
+
+
+def text_block(lines: Sequence[str], kind: str = "text") -> Block:
+    """A text block: ``lines`` wrapped to the page's width.
+
+    Parameters
+    ----------
+    lines : sequence of str
+        Paragraphs (each wrapped on its own, continuation lines indented).
+    kind : {"text", "heading", "title"}
+        Plain text, a bold heading, or the report's large title.
+
+    Returns
+    -------
+    Block
+        The block. [-]
+    """
+    width = {"title": LINE_CHARS * 8 // 14, "heading": LINE_CHARS * 8 // 10}.get(kind,
+                                                                             LINE_CHARS)
+    out: list[str] = []
+    for line in lines:
+        out += textwrap.wrap(str(line), width, subsequent_indent="    ") or [""]
+    return Block(kind, lines=out)
+
+
+def fitted_widths(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[float]:
+    """Column shares of the page fitted to the text: the longest cell or header word.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column labels (they may wrap between words).
+    rows : sequence of sequence of str
+        Cells.
+
+    Returns
+    -------
+    list of float
+        Share of the page's width of each column, summing to 1 (a column of short
+        numbers gets at least 6 characters). [-]
+    """
+    need = []
+    for j, h in enumerate(header):
+        cells = [len(str(r[j])) for r in rows if j < len(r)]
+        words = [len(w) for w in str(h).split()] or [1]
+        need.append(max([6, max(words) + 1, min(len(str(h)), 18)] + [min(c, 40) + 1
+                                                                       for c in cells]))
+    total = float(sum(need)) or 1.0
+    return [n / total for n in need]
+
+
+def table_block(header: Sequence[str], rows: Sequence[Sequence[Any]],
+                widths: Sequence[float] | None = None) -> Block:
+    """A table block: each cell wrapped to its column's share of the page.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column labels.
+    rows : sequence of sequence
+        Cells (shown with ``str``).
+    widths : sequence of float, optional
+        Share of the page's width of each column [0-1]; equal shares by default
+        (two columns: 0.38 and 0.62).
+
+    Returns
+    -------
+    Block
+        The block. [-]
+    """
+    n = len(header)
+    if widths is None:
+        widths = [0.38, 0.62] if n == 2 else [1.0 / max(n, 1)] * n
+    chars = [max(6, int(LINE_CHARS * w) - 2) for w in widths]
+
+    def wrap(text: Any, j: int) -> str:
+        got = textwrap.wrap(str(text), chars[j]) or [""]
+        if len(got) > MAX_CELL_LINES:
+            got = got[:MAX_CELL_LINES]
+            got[-1] = got[-1][: chars[j] - 1] + "…"
+        return "\n".join(got)
+
+    return Block("table", header=[wrap(h, j) for j, h in enumerate(header)],
+                 rows=[[wrap(v, j) for j, v in enumerate(r)] for r in rows],
+                 widths=list(widths))
+
+
+def pack(blocks: Sequence[Block], capacity: float = PAGE_LINES) -> list[list[Block]]:
+    """Blocks laid out on pages, in order: no page left near empty.
+
+    A block goes on the current page if it fits; a table or text longer than the
+    room left is split (a table repeats its header) when at least three of its lines
+    fit, else it starts the next page; a heading moves with what follows it.
+
+    Parameters
+    ----------
+    blocks : sequence of Block
+        The text pages' content, in reading order.
+    capacity : float
+        Lines a page holds. [lines]
+
+    Returns
+    -------
+    list of list of Block
+        The blocks of each page. [-]
+    """
+    pages: list[list[Block]] = [[]]
+    room = capacity
+    todo = list(blocks)
+    while todo:
+        blk = todo.pop(0)
+        h = blk.height()
+        if blk.kind == "heading" and todo:  # keep it with the first lines of the next
+            nxt = todo[0]
+            h_next = 1.0 + (_row_lines(nxt.rows[0]) if nxt.kind == "table" and nxt.rows
+                            else 1.0)
+            if h + h_next > room and pages[-1]:
+                pages.append([])
+                room = capacity
+        if h <= room:
+            pages[-1].append(blk)
+            room -= h
+            continue
+        head, rest = _split(blk, room)
+        if head is None:
+            if not pages[-1]:  # does not fit an empty page either: split at a full page
+                head, rest = _split(blk, capacity)
+                if head is None:  # one giant row: put it on its own page
+                    head, rest = blk, None
+            else:
+                pages.append([])
+                room = capacity
+                todo.insert(0, blk)
+                continue
+        pages[-1].append(head)
+        pages.append([])
+        room = capacity
+        if rest is not None:
+            todo.insert(0, rest)
+    return [p for p in pages if p]
+
+
+def _split(blk: Block, room: float) -> tuple[Block | None, Block | None]:
+    """The part of a block that fits ``room`` lines and the rest (None, blk: none fits)."""
+    if blk.kind == "text":
+        n = int(room - 0.4)
+        if n < 3 or n >= len(blk.lines):
+            return None, blk
+        return Block("text", lines=blk.lines[:n]), Block("text", lines=blk.lines[n:])
+    if blk.kind == "table":
+        used, k = 1.6, 0
+        while k < len(blk.rows) and used + _row_lines(blk.rows[k]) <= room:
+            used += _row_lines(blk.rows[k])
+            k += 1
+        if k < 2 or k >= len(blk.rows):
+            return None, blk
+        return (Block("table", header=blk.header, rows=blk.rows[:k], widths=blk.widths),
+                Block("table", header=blk.header, rows=blk.rows[k:], widths=blk.widths))
+    return None, blk
+
+
+def _text_page(title: str, blocks: Sequence[Block]) -> Any:
+    """A text page: its title, then the blocks from the top, in lines of 8 pt text."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=PAGE_SIZE)
+    fig.suptitle(title, fontsize=12, x=0.04, y=0.975, ha="left", va="top")
+    _draw_blocks(fig.add_axes((0.04, 0.05, 0.92, 0.87)), blocks, PAGE_LINES)
+    return fig
+
+
+def _draw_blocks(ax: Any, blocks: Sequence[Block], lines: float) -> None:
+    """Draw blocks from the top of ``ax``, whose height is ``lines`` lines of 8 pt text."""
+    from matplotlib.patches import Rectangle
+
+    ax.axis("off")
+    ax.set_xlim(0.0, 1.0)
+    ax.set_ylim(lines, 0.0)
+    y = 0.0
+    for blk in blocks:
+        if blk.kind in ("title", "heading"):
+            size, step = (15, 2.0) if blk.kind == "title" else (10, 1.8)
+            for line in blk.lines:
+                ax.text(0.0, y + 0.15, line, fontsize=size, fontweight="bold", va="top")
+                y += step
+            y += 0.5 if blk.kind == "title" else 0.0
+        elif blk.kind == "text":
+            ax.text(0.0, y, "\n".join(blk.lines), fontsize=8, va="top", linespacing=1.45)
+            y += len(blk.lines) + 0.4
         else:
-            ax.text(0.0, 1.0, "(none)", va="top", transform=ax.transAxes)
-        if note:
-            ax.text(0.0, 0.0, note, va="bottom", fontsize=7, transform=ax.transAxes,
-                    wrap=True)
-        pdf.savefig(fig)
-    return len(chunks)
+            x = np.concatenate([[0.0], np.cumsum(blk.widths)])
+            hl = _row_lines(blk.header)
+            ax.add_patch(Rectangle((0.0, y), x[-1], hl, facecolor="0.9", edgecolor="none"))
+            for j, h in enumerate(blk.header):
+                ax.text(x[j] + 0.004, y + 0.15, h, fontsize=8, fontweight="bold", va="top",
+                        linespacing=1.45)
+            y += hl
+            for row in blk.rows:
+                for j, c in enumerate(row):
+                    ax.text(x[j] + 0.004, y + 0.15, c, fontsize=8, va="top", linespacing=1.45)
+                y += _row_lines(row)
+                ax.plot([0.0, x[-1]], [y, y], color="0.8", lw=0.5)
+            y += 0.6
 
 
-def _text_pages(pdf: Any, title: str, footer: str, lines: Sequence[str]) -> int:
-    wrapped: list[str] = []
-    for line in lines or ["None."]:
-        wrapped += textwrap.wrap(line, 150, subsequent_indent="    ") or [""]
-    chunks = [wrapped[i:i + LINES_PER_PAGE] for i in range(0, len(wrapped), LINES_PER_PAGE)]
-    for k, chunk in enumerate(chunks):
-        fig, (ax,) = _page(title + (f" ({k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
-                           footer)
-        ax.axis("off")
-        ax.text(0.0, 1.0, "\n".join(chunk), va="top", ha="left", fontsize=8,
-                family="monospace", transform=ax.transAxes)
+#: A last text page this short (lines) goes below the plots of the next page instead.
+TAIL_LINES = 12.0
+
+
+def _plot_page(title: str, nrows: int, tail: Sequence[Block] = ()) -> tuple[Any, list[Any]]:
+    """A plot page, with ``tail`` (the text that would make a near-empty page) below."""
+    if not tail:
+        return _page(title, nrows)
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    h = sum(b.height() for b in tail)
+    share = h / PAGE_LINES  # of the text area's height
+    fig = Figure(figsize=PAGE_SIZE)
+    fig.set_layout_engine(ConstrainedLayoutEngine(rect=(0.0, 0.03 + 0.87 * share, 1.0,
+                                                        0.97 - 0.87 * share)))
+    fig.suptitle(title, fontsize=12, x=0.01, ha="left")
+    axes = list(np.atleast_1d(fig.subplots(nrows, 1, squeeze=False)[:, 0]))
+    _draw_blocks(fig.add_axes((0.04, 0.03, 0.92, 0.87 * share)), tail, h)
+    return fig, axes
+
+
+def _text_and_tail(title: str, blocks: Sequence[Block]) -> tuple[list[Any], list[Block]]:
+    """The page makers of the packed text, and a short last page's blocks to go below
+    the first plot page (:data:`TAIL_LINES`)."""
+    packed = pack(blocks)
+    tail: list[Block] = []
+    if len(packed) > 1 and sum(b.height() for b in packed[-1]) <= TAIL_LINES:
+        tail = packed.pop()
+    makers = [lambda b=b, k=k: _text_page(title + (" (continued)" if k else ""), b)
+              for k, b in enumerate(packed)]
+    return makers, tail
+
+
+def _render(pdf: Any, pages: Sequence[Any], footer: str) -> None:
+    """Draw each page (a callable returning a Figure) with "page k of n" and save it."""
+    n = len(pages)
+    for k, make in enumerate(pages, 1):
+        fig = make()
+        mark = fig.text(0.99, 0.008, f"{footer}  |  page {k} of {n}", ha="right",
+                        va="bottom", fontsize=7, color="0.35")
         pdf.savefig(fig)
-    return len(chunks)
+        mark.remove()
 
 
 def _pdf_bytes(title: str, build: Any) -> bytes:
@@ -242,6 +487,85 @@ def _quality_lines(record: Mapping[str, Any]) -> list[str]:
                          f"{'agrees' if h['agrees'] else 'DOES NOT agree'} with the computed "
                          "IRI")
     return lines
+
+
+def _shown(key: str, value: Any, units: str) -> str:
+    """A number as text to the precision its unit carries (the workbook's number format)."""
+    from .xlsx import number_format
+
+    if value is None or isinstance(value, str) or isinstance(value, bool):
+        return _fmt(value) if value is not None else ""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "n/a"
+    fmt = number_format(key, [value], units)
+    if "E" in fmt:
+        return f"{value:.2e}"
+    return f"{value:.{len(fmt) - 2 if fmt.startswith('0.') else 0}f}"
+
+
+def key_results_block(rows: Sequence[Mapping[str, Any]], units: str,
+                      drop: Sequence[str] = ("source", "title", "survey_date")) -> Block:
+    """The key results (:func:`jointride.export.collect.key_results`) as a table block.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of key results, keys in ``units``.
+    units : {"si", "us"}
+        Their unit system (the headers carry the units).
+    drop : sequence of str
+        Columns left out (the front page states the file, title and date above).
+
+    Returns
+    -------
+    Block
+        Headers as the workbook's results sheet, numbers to the precision they
+        carry; columns empty in every row are left out. [-]
+    """
+    from .xlsx import column_header
+
+    keys: dict[str, None] = {}
+    for r in rows:
+        keys.update(dict.fromkeys(k for k, v in r.items()
+                                  if k not in drop and v not in (None, "")))
+    cols = list(keys)
+    numeric = {k: any(isinstance(r.get(k), (int, float)) and not isinstance(r.get(k), bool)
+                      for r in rows) for k in cols}
+    header = [column_header(k, units, numeric=numeric[k]) for k in cols]
+    body = [[_shown(k, r.get(k), units) for k in cols] for r in rows]
+    return table_block(header, body, fitted_widths(header, body))
+
+
+def _front(kind: str, src: str, survey: Mapping[str, str], profile: Any, units: str,
+           rows: Sequence[Mapping[str, Any]]) -> list[Block]:
+    """The first page's blocks: title, survey date, file, lengths, key results, ratings."""
+    from .collect import rating_note
+
+    f, lu = _scale_us(units)
+    x = np.asarray(profile.distance, dtype=float)
+    chans = ", ".join(str(c) for c in profile.channels)
+    dl = "length_m" if units == "si" else "length_ft"
+    if x.size:
+        extent = (f"length {_shown(dl, (x[-1] - x[0]) * f, units)} {lu} (from "
+                  f"{_shown(dl, x[0] * f, units)} to {_shown(dl, x[-1] * f, units)} {lu}), "
+                  f"{x.size} samples every "
+                  f"{_shown('spacing_' + dl[7:], profile.spacing * f, units)} {lu}; "
+                  f"channels {chans}")
+    else:
+        extent = f"no samples; channels {chans}"
+    blocks = [text_block([survey.get("title") or src], "title"),
+              text_block([f"{kind}", f"File: {src}",
+                          "Survey date: " + (survey.get("survey_date")
+                                             or "not stated in the file's header"),
+                          extent[:1].upper() + extent[1:]]),
+              text_block(["Key results"], "heading"), key_results_block(rows, units)]
+    secs = [r for r in rows if r.get("iri_sections") or r.get("fault_sections")]
+    notes = ["IRI: ASTM E1926 quarter car (Golden Car) at 80 km/h; MRI = mean of the wheel "
+             "paths (Sayers 1989); PSI from the sprung-mass jerk (Liu & Wang Eqs. 8, 10).",
+             "Ratings (whole length): " + rating_note(units) + "; the regulation rates "
+             "0.1 mi sections" + (", given below." if secs else " (--section-length).")]
+    blocks.append(text_block(notes))
+    return blocks
 
 
 # --------------------------------------------------------------------------- iri
@@ -360,29 +684,40 @@ def iri_pdf(profile: Any, report: Any, *, units: str = "si",
         The PDF file: summary, overview, one page per mile (1.6 km) when longer,
         warnings and notes. [-]
     """
+    from .collect import key_results, survey_header
+
     record = report.to_dict(units=units)
     names = list(report.channels)
     src = str(record.get("source") or "profile")
+    survey = survey_header(getattr(profile, "metadata", {}) or {})
     x = np.asarray(profile.distance, dtype=float)
     windows = page_windows(float(x[0]), float(x[-1]), units) if x.size else []
     f, lu = _scale_us(units)
+    blocks = _front("Roughness report (jointride iri)", src, survey, profile, units,
+                    key_results("iri", record, units, survey))
+    blocks += [text_block(["Summary"], "heading"),
+               table_block(["item", "value"], iri_summary(record, units)),
+               text_block(["Warnings and notes"], "heading"),
+               text_block(_quality_lines(record) or ["None."])]
+
+    text, tail = _text_and_tail(f"Roughness report: {src}", blocks)
+
+    def overview() -> Any:
+        fig, axes = _plot_page(f"Overview: {src}", 3, tail)
+        _iri_panels(axes, profile, report, names, units, threshold, None)
+        return fig
+
+    def detail(i: int, a: float, b: float) -> Any:
+        fig, axes = _page(f"{src}: {a * f:.0f} to {b * f:.0f} {lu} (detail {i + 1} of "
+                          f"{len(windows)})", 3)
+        _iri_panels(axes, profile, report, names, units, threshold, (a, b))
+        return fig
+
+    pages = text + [overview] + [
+        (lambda i=i, a=a, b=b: detail(i, a, b)) for i, (a, b) in enumerate(windows)]
 
     def build(pdf: Any) -> None:
-        footer = f"jointride iri: {src}"
-        _table_page(pdf, f"Roughness report: {src}", footer, ["item", "value"],
-                    iri_summary(record, units),
-                    note="IRI: ASTM E1926 quarter car (Golden Car) at 80 km/h; MRI = mean of "
-                    "the wheel paths, HRI = IRI of their average (Sayers 1989); PSI from "
-                    "sprung-mass jerk (Liu & Wang Eqs. 8, 10).")
-        fig, axes = _page(f"Overview: {src}", footer, 3)
-        _iri_panels(axes, profile, report, names, units, threshold, None)
-        pdf.savefig(fig)
-        for i, (a, b) in enumerate(windows):
-            fig, axes = _page(f"{src}: {a * f:.0f} to {b * f:.0f} {lu} (page {i + 1} of "
-                              f"{len(windows)})", footer, 3)
-            _iri_panels(axes, profile, report, names, units, threshold, (a, b))
-            pdf.savefig(fig)
-        _text_pages(pdf, f"Warnings and notes: {src}", footer, _quality_lines(record))
+        _render(pdf, pages, f"jointride iri: {src}")
 
     return _pdf_bytes(f"Roughness report {src}", build)
 
@@ -465,6 +800,24 @@ def faults_summary(record: Mapping[str, Any], units: str = "si") -> list[tuple[s
     return rows
 
 
+def _by_channel(rows: Sequence[tuple[str, str]], names: Sequence[str]) -> Block:
+    """A summary's ``"<channel>: item"`` rows as one table: an item per row, a column
+    per channel (half the lines of two wheel paths one below the other)."""
+    items: dict[str, dict[str, str]] = {}
+    for label, value in rows:
+        name = next((n for n in names if label.startswith(f"{n}: ")), None)
+        if name is None:
+            items.setdefault(label, {})[""] = value
+        else:
+            items.setdefault(label[len(name) + 2:], {})[name] = value
+    if len(names) < 2:
+        return table_block(["item", "value"], rows)
+    body = [[item] + ([got[""]] + [""] * (len(names) - 1) if "" in got
+                      else [got.get(n, "") for n in names]) for item, got in items.items()]
+    share = 0.62 / len(names)
+    return table_block(["item", *names], body, [0.38] + [share] * len(names))
+
+
 def _section_rows(sec: Mapping[str, Any], units: str) -> tuple[list[str], list[list[str]]]:
     us = units == "us"
     lk, fk, ik = ("_ft", "_in", "_in_per_mi") if us else ("_m", "_mm", "_m_per_km")
@@ -506,9 +859,11 @@ def faults_pdf(profile: Any, record: Mapping[str, Any], *, units: str = "si",
     """
     from ..plotting.measured import plot_profile
     from ..plotting.reports import plot_faults
+    from .collect import key_results, survey_header
 
     shown = to_us(dict(record)) if units == "us" else dict(record)
     src = str(record.get("source") or "profile")
+    survey = survey_header(getattr(profile, "metadata", {}) or {})
     series = _joint_series(record)
     names = [n for n in series if n in profile.channels]
     x = np.asarray(profile.distance, dtype=float)
@@ -532,27 +887,39 @@ def faults_pdf(profile: Any, record: Mapping[str, Any], *, units: str = "si",
             for ax in axes:
                 ax.set_xlim(window[0] * f, window[1] * f)
 
-    def build(pdf: Any) -> None:
-        footer = f"jointride faults: {src}"
-        _table_page(pdf, f"Joints and faults: {src}", footer, ["item", "value"],
-                    faults_summary(shown, units),
-                    note="Fault sign: AASHTO R 36 (approach minus leave slab). Model: the "
-                    "Liu-Wang joint model (Eq. 15; smoothing: measured steps removed, and "
-                    "Eqs. 17-18).")
-        fig, axes = _page(f"Overview: {src}", footer, 2)
+    blocks = _front("Joints and faults (jointride faults)", src, survey, profile, units,
+                    key_results("faults", shown, units, survey))
+    blocks += [text_block(["Summary"], "heading"),
+               _by_channel(faults_summary(shown, units), list(shown.get("channels", {}))),
+               text_block(["Fault sign: AASHTO R 36 (approach minus leave slab). Model: the "
+                           "Liu-Wang joint model (Eq. 15; smoothing: measured steps removed, "
+                           "and Eqs. 17-18)."])]
+    sec = shown.get("sections")
+    if isinstance(sec, Mapping):
+        header, rows = _section_rows(sec, units)
+        blocks += [text_block([f"Sections (ratings: {sec.get('standard', '23 CFR 490.313')})"],
+                              "heading"), table_block(header, rows)]
+    blocks += [text_block(["Warnings and notes"], "heading"),
+               text_block(_quality_lines(record) or ["None."])]
+
+    text, tail = _text_and_tail(f"Joints and faults: {src}", blocks)
+
+    def overview() -> Any:
+        fig, axes = _plot_page(f"Overview: {src}", 2, tail)
         panels(axes, None)
-        pdf.savefig(fig)
-        for i, (a, b) in enumerate(windows):
-            fig, axes = _page(f"{src}: {a * f:.0f} to {b * f:.0f} {lu} (page {i + 1} of "
-                              f"{len(windows)})", footer, 2)
-            panels(axes, (a, b))
-            pdf.savefig(fig)
-        sec = shown.get("sections")
-        if isinstance(sec, Mapping):
-            header, rows = _section_rows(sec, units)
-            _table_page(pdf, f"Sections: {src}", footer, header, rows,
-                        note=f"Ratings: {sec.get('standard', '23 CFR 490.313')}.")
-        _text_pages(pdf, f"Warnings and notes: {src}", footer, _quality_lines(record))
+        return fig
+
+    def detail(i: int, a: float, b: float) -> Any:
+        fig, axes = _page(f"{src}: {a * f:.0f} to {b * f:.0f} {lu} (detail {i + 1} of "
+                          f"{len(windows)})", 2)
+        panels(axes, (a, b))
+        return fig
+
+    pages = text + [overview] + [
+        (lambda i=i, a=a, b=b: detail(i, a, b)) for i, (a, b) in enumerate(windows)]
+
+    def build(pdf: Any) -> None:
+        _render(pdf, pages, f"jointride faults: {src}")
 
     return _pdf_bytes(f"Joints and faults {src}", build)
 
@@ -577,33 +944,47 @@ def compare_pdf(results: Sequence[Any], *, units: str = "si") -> bytes:
         pass/fail) and a page with the rating against lag and the aligned signals. [-]
     """
     from ..plotting.runs import plot_correlation, plot_filtered
+    from .xlsx import compare_tables
+
+    docs = [res.to_dict(units=units) for res in results]
+    runs = compare_tables({"channels": docs})["results"].rows
+    blocks = [text_block(["Repeat-run comparison"], "title"),
+              text_block([f"Runs: {', '.join(str(r.get('name')) for r in docs[0]['runs'])}"
+                          if docs else "No channels compared.",
+                          "Rating: cross-correlation of the IRI-filtered profiles at the lag "
+                          "that maximises it (Karamihas 2004; AASHTO R 56)."]),
+              text_block(["Key results"], "heading"), key_results_block(runs, units, ())]
+    for d in docs:
+        rows = [(f"run {r['name']}: IRI, distance scale error",
+                 f"{_kv(r, 'iri_m_per_km', units, 2)}, "
+                 f"{_fmt(r.get('scale_error_percent'), '%', 2)}")
+                for r in d.get("runs", [])]
+        rows += [(f"{p['run_1']} / {p['run_2']}",
+                  f"rating {_fmt(p.get('correlation'))} at lag {_kv(p, 'lag_m', units)}")
+                 for p in d.get("pairs", []) + d.get("against_reference", [])]
+        for what in ("repeatability", "accuracy"):
+            v = d.get(f"{what}_correlation")
+            if v is None:
+                continue
+            verdict = d.get(f"{what}_pass")
+            rows.append((what, _fmt(v) + ("" if verdict is None else
+                         f" ({'pass' if verdict else 'FAIL'}, threshold "
+                         f"{d.get(f'{what}_threshold'):g})")))
+        blocks += [text_block([f"Channel {d.get('channel')}"], "heading"),
+                   table_block(["item", "value"], rows)]
+
+    def plots(res: Any, tail: Sequence[Block]) -> Any:
+        fig, axes = _plot_page(f"Cross-correlation, channel {res.channel}", 2, tail)
+        plot_correlation(res, ax=axes[0], units=units)
+        plot_filtered(res, ax=axes[1], units=units)
+        return fig
+
+    text, tail = _text_and_tail("Repeat runs", blocks)
+    pages = text + [(lambda r=r, k=k: plots(r, tail if k == 0 else ()))
+                    for k, r in enumerate(results)]
 
     def build(pdf: Any) -> None:
-        footer = "jointride compare"
-        for res in results:
-            d = res.to_dict(units=units)
-            rows = [(f"run {r['name']}: IRI, distance scale error",
-                     f"{_kv(r, 'iri_m_per_km', units)}, "
-                     f"{_fmt(r.get('scale_error_percent'), '%', 2)}")
-                    for r in d.get("runs", [])]
-            rows += [(f"{p['run_1']} / {p['run_2']}",
-                      f"rating {_fmt(p.get('correlation'))} at lag {_kv(p, 'lag_m', units)}")
-                     for p in d.get("pairs", []) + d.get("against_reference", [])]
-            for what in ("repeatability", "accuracy"):
-                v = d.get(f"{what}_correlation")
-                if v is None:
-                    continue
-                verdict = d.get(f"{what}_pass")
-                rows.append((what, _fmt(v) + ("" if verdict is None else
-                             f" ({'pass' if verdict else 'FAIL'}, threshold "
-                             f"{d.get(f'{what}_threshold'):g})")))
-            _table_page(pdf, f"Repeat runs, channel {res.channel}", footer, ["item", "value"],
-                        rows, note="Rating: cross-correlation of the IRI-filtered profiles "
-                        "at the lag that maximises it (Karamihas 2004; AASHTO R 56).")
-            fig, axes = _page(f"Cross-correlation, channel {res.channel}", footer, 2)
-            plot_correlation(res, ax=axes[0], units=units)
-            plot_filtered(res, ax=axes[1], units=units)
-            pdf.savefig(fig)
+        _render(pdf, pages, "jointride compare")
 
     return _pdf_bytes("Repeat-run comparison", build)
 
@@ -635,22 +1016,32 @@ def sweep_pdf(figure: Any, rows: Sequence[Mapping[str, Any]], *, units: str = "s
     """
     from ..export.xlsx import _strip_unit, column_header
 
-    def build(pdf: Any) -> None:
+    first = list(rows[0]) if rows else []
+    keys = first[:1] + [k for q in _SWEEP_SHOWN for k in first[1:]
+                        if _strip_unit(k, units)[0] == q]
+    header = [column_header(k, units, numeric=not isinstance(rows[0].get(k), str))
+              for k in keys]
+    body = [[_shown(k, r.get(k), units) if not isinstance(r.get(k), str) else str(r.get(k))
+             for k in keys] for r in rows]
+    blocks = [text_block([title], "title"),
+              text_block(["The Liu & Wang joint model: IRI by Eq. 12 and the exact periodic "
+                          "IRI (Eq. 11), sigma J and PSI (Eqs. 9-10), on the base road and "
+                          "with the joints. Main columns; all of them: --xlsx or --csv."]),
+              table_block(header, body)]
+
+    def figure_page() -> Any:
         figure.set_size_inches(*PAGE_SIZE)
-        pdf.savefig(figure)
-        first = list(rows[0]) if rows else []
-        keys = first[:1] + [k for q in _SWEEP_SHOWN for k in first[1:]
-                            if _strip_unit(k, units)[0] == q]
-        header = [column_header(k, units, numeric=not isinstance(rows[0].get(k), str))
-                  for k in keys]
-        body = [[_fmt(r.get(k), "", 4) if not isinstance(r.get(k), str) else str(r.get(k))
-                 for k in keys] for r in rows]
-        _table_page(pdf, title, "jointride sweep", header, body,
-                    note="All columns: --xlsx or --csv.")
+        return figure
+
+    pages = [lambda b=b: _text_page(title, b) for b in pack(blocks)] + [figure_page]
+
+    def build(pdf: Any) -> None:
+        _render(pdf, pages, "jointride sweep")
 
     return _pdf_bytes(title, build)
 
 
-__all__ = ["ENVELOPE_BUCKETS", "PAGE_LENGTH", "PAGE_SIZE", "compare_pdf", "envelope",
-           "faults_pdf", "faults_summary", "iri_pdf", "iri_summary", "page_windows",
-           "sweep_pdf"]
+__all__ = ["ENVELOPE_BUCKETS", "PAGE_LENGTH", "PAGE_LINES", "PAGE_SIZE", "Block",
+           "compare_pdf", "envelope", "faults_pdf", "faults_summary", "iri_pdf", "iri_summary",
+           "key_results_block", "pack", "page_windows", "sweep_pdf", "table_block",
+           "text_block"]

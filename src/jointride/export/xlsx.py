@@ -142,14 +142,13 @@ NAMES: dict[str, tuple[str, str]] = {
     "spacing": ("sample interval", "distance between profile samples"),
     "mri": ("MRI", "mean of the two wheel paths' IRI (Sayers 1989)"),
     "hri": ("HRI", "IRI of the average of the two wheel paths (Sayers 1989)"),
-    "iri_rating": ("IRI rating", "good / fair / poor by 23 CFR 490.313(b)(1): good below "
-                   "95 in/mi (1.50 m/km), poor above 170 in/mi (2.68 m/km)"),
-    "faulting_rating": ("faulting rating", "good / fair / poor by 23 CFR 490.313(b)(3) of "
-                        "the mean |fault| to 0.01 in: good below 0.10 in (2.54 mm), poor "
-                        "above 0.15 in (3.81 mm)"),
-    "iri_sections": ("IRI ratings of the sections", "sections (--section-length) rated good, "
+    "iri_rating": ("IRI rating", "good / fair / poor of the whole length's IRI by 23 CFR "
+                   "490.313(b)(1) (the bands: the conventions above)"),
+    "faulting_rating": ("faulting rating", "good / fair / poor of the whole length's mean "
+                        "|fault| to 0.01 in by 23 CFR 490.313(b)(3)"),
+    "iri_sections": ("sections by IRI", "sections (--section-length) rated good, "
                      "fair, poor by their MRI"),
-    "fault_sections": ("faulting ratings of the sections", "sections rated good, fair, poor "
+    "fault_sections": ("sections by faulting", "sections rated good, fair, poor "
                        "by their faulting metric"),
     "survey_date": ("survey date", "as the file's header states it (ERD SURVDATE)"),
     "title": ("title", "the file's header title (ERD TITLE)"),
@@ -495,7 +494,8 @@ def faults_tables(records: Sequence[Mapping[str, Any]],
     Returns
     -------
     dict of str to Table
-        ``results`` (:func:`jointride.export.collect.key_results`), ``files``, ``channels`` (joints, slab length, fault statistics per channel),
+        ``results`` (:func:`jointride.export.collect.key_results`), ``files``,
+        ``channels`` (joints, slab length, fault statistics per channel),
         ``joints`` (one row per joint: position, fault, flag, origin, skew offset),
         ``joint layouts`` (one row per part of the layout: pattern, period, ends),
         ``joint evidence``,
@@ -753,11 +753,18 @@ def build_workbook(
         sheet = wb.create_sheet(_sheet_name(name, used))
         _write_rows(sheet, header, ([_cell(r.get(k)) for k in keys] for r in table.rows),
                     formats)
-        columns += [[sheet.title, h, k, _meaning(k, system)] for h, k in zip(header, keys)]
+        columns += [[sheet.title, h, k, _meaning(k, system)]
+                    for h, k in zip(header, keys, strict=True)]
     notes = [["all sheets", "units", "", _system_text(system) + "; each column's unit is in "
               "its header, in brackets; numbers are shown rounded to the precision they "
               "carry, the cells hold the full values (as --json)"]]
     notes += [["all sheets", CONVENTIONS[k], k, "; ".join(v)] for k, v in conventions.items()]
+    if any(k in ("iri_rating", "faulting_rating") for t in tables.values() for k in t.keys()):
+        from .collect import rating_note
+
+        notes.append(["all sheets", "ratings", "", rating_note(system) + ". The regulation "
+                      "rates 0.1 mi sections (--section-length); the results sheet applies "
+                      "the bands to each file's whole length"])
     ws = wb.create_sheet(_sheet_name("notes", used))
     _write_rows(ws, ["sheet", "column", "record key (--json)", "meaning"],
                 ([_clean_text(str(c)) for c in row] for row in notes + columns))
