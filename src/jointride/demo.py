@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -24,6 +25,7 @@ from .model.sweeps import sweep
 DEMO_SLAB_LENGTH = 4.5  # [m]
 DEMO_JOINT_WIDTH = 0.01  # [m]
 DEMO_BASE_IRI = 1.0  # [m/km], a smooth new concrete pavement
+DEMO_WINDOW = 30.0  # [m], the stretch of the example profile plotted (its joints visible)
 DEMO_FAULTS = np.round(np.arange(0.0, 8.01e-3, 0.5e-3), 6)  # [m]
 SUMMARY_FAULTS = (0.001, 0.003, 0.006)  # [m]
 
@@ -40,11 +42,14 @@ class DemoOutput:
         Paths of the files written, in order.
     summary : pandas.DataFrame or None
         The table of :func:`summary_table`, once computed.
+    figures : dict of str to matplotlib Axes
+        The axes of each PNG written, by file name (to check what they show).
     """
 
     folder: str
     files: list[str] = field(default_factory=list)
     summary: pd.DataFrame | None = None
+    figures: dict[str, Any] = field(default_factory=dict)
 
 
 def summary_table(
@@ -147,6 +152,7 @@ def run_demo(folder: str = "jointride-demo", seed: int = 1926) -> DemoOutput:
         path = os.path.join(folder, name)
         save_figure(ax, path)
         out.files.append(path)
+        out.figures[name] = ax
 
     aligned = sweep("joint_width", np.linspace(0.002, 0.0305, 12),
                     JointGeometry(DEMO_SLAB_LENGTH, 0.01, 0.0, pattern="aligned"), base)
@@ -158,6 +164,7 @@ def run_demo(folder: str = "jointride-demo", seed: int = 1926) -> DemoOutput:
     path = os.path.join(folder, "joint_width_iri_increase.png")
     save_figure(ax, path)
     out.files.append(path)
+    out.figures["joint_width_iri_increase.png"] = ax
 
     summary = summary_table()
     path = os.path.join(folder, "summary.csv")
@@ -238,8 +245,10 @@ def _measured_example(folder: str, out: DemoOutput) -> list[str]:
     seg_path = os.path.join(folder, "example_segments.csv")
     _write_csv(rep.segments_frame(), seg_path)
     png = os.path.join(folder, "example_segments.png")
-    save_png(plot_segments(list(rep.segments.values())).figure, png)
+    ax = plot_segments(list(rep.segments.values()))
+    save_png(ax.figure, png)
     out.files += [seg_path, png]
+    out.figures["example_segments.png"] = ax
     lines = ["## Built-in measured profile (example_jcp.erd, 500 m, 4.5 m slabs)", ""]
     for name, ch in rep.channels.items():
         lines.append(f"- {name}: IRI {ch.iri:.3f} m/km, PSI {rep.psi[name].psi:.2f}")
@@ -256,11 +265,15 @@ def _measured_example(folder: str, out: DemoOutput) -> list[str]:
             f"{ex.iri_smoothed_direct:.3f} m/km (steps removed), {ex.iri_smoothed:.3f} m/km "
             f"(Eq. 17); PSI {ex.psi_measured:.2f} -> {ex.psi_smoothed_direct:.2f}")
     png = os.path.join(folder, "example_profile_joints.png")
-    first = slice(0, int(round(30.0 / profile.spacing)))  # the first 30 m, joints visible
-    sel = None if joints is None else joints[joints <= profile.start + 30.0]
-    save_png(plot_profile(profile.distance[first], profile.elevation[first],
-                          labels=profile.channels, joints=sel).figure, png)
+    first = slice(0, int(round(DEMO_WINDOW / profile.spacing)))  # joints visible
+    sel = None if joints is None else joints[joints <= profile.start + DEMO_WINDOW]
+    ax = plot_profile(profile.distance[first], profile.elevation[first],
+                      labels=profile.channels, joints=sel)
+    total = profile.distance[-1] - profile.distance[0]
+    ax.set_title(f"Profile and joints: the first {DEMO_WINDOW:g} m of {total:.0f} m")
+    save_png(ax.figure, png)
     out.files.append(png)
+    out.figures["example_profile_joints.png"] = ax
     lines.append("")
     return lines
 

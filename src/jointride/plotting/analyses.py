@@ -25,7 +25,11 @@ import numpy as np
 
 from ..model.roughness import ISO_CLASSES, N0
 from ..units import us_key
-from .measured import _scales, new_axes
+from .measured import _scales, new_axes, plain_ticks
+
+
+#: Bands per octave of the plotted spectra (:func:`plot_psd`).
+PSD_BANDS_PER_OCTAVE = 12
 
 
 def plot_psd(
@@ -37,10 +41,20 @@ def plot_psd(
 ) -> Any:
     """Log-log PSD of one or several :class:`~jointride.profiles.psd.SpectrumResult`.
 
+    The spectrum is drawn as its means over 1/12-octave bands
+    (:data:`PSD_BANDS_PER_OCTAVE`, :func:`jointride.profiles.psd.octave_band_means`)
+    from the lowest estimate to the Nyquist wavenumber 1/(2 dx): at long wavelengths a
+    band holds one Welch estimate (the spectrum as estimated), at short ones several,
+    so the joints' harmonics (one estimate wide, every 1/L cycles/m) and the floor
+    between them are shown as their mean, the power per band, instead of a solid
+    block between 1e-13 and 1e-7 m^3.
+
     Parameters
     ----------
     results : SpectrumResult or iterable of them
+        Welch spectra (:func:`jointride.profiles.psd.profile_psd`).
     ax : matplotlib Axes, optional
+        A new Figure's Axes without one.
     quantity : {"elevation", "slope"}
         Elevation PSD [m^3] with the ISO 8608 class bands (the limits between
         classes, Gd(n0) x 2^(2k+1) (n/n0)^-2) and the fitted line, or slope PSD [m].
@@ -52,6 +66,7 @@ def plot_psd(
     Axes
     """
     from ..errors import InputError
+    from ..profiles.psd import octave_band_means
 
     if quantity not in ("elevation", "slope"):
         raise InputError(f"quantity={quantity!r}: expected 'elevation' or 'slope'")
@@ -63,7 +78,10 @@ def plot_psd(
         g = np.asarray(res.psd_elevation if quantity == "elevation" else res.psd_slope)
         sel = n > 0
         n_all.append(n[sel])
-        line = ax.loglog(n[sel], g[sel], lw=0.8, label=res.channel or None)[0]
+        nb, gb = octave_band_means(n[sel], g[sel], (float(n[sel].min()),
+                                                    0.5 / float(res.spacing)),
+                                   PSD_BANDS_PER_OCTAVE)
+        line = ax.loglog(nb, gb, lw=0.9, label=res.channel or None)[0]
         if quantity == "elevation":
             lo, hi = res.fit_band
             nf = np.geomspace(lo, hi, 50)
@@ -83,10 +101,12 @@ def plot_psd(
     ax.set_xlabel("Spatial frequency n [cycles/m]")
     if quantity == "elevation":
         ax.set_ylabel("Elevation PSD Gd(n) [m^3]")
-        ax.set_title("Elevation PSD (Welch, one-sided) and ISO 8608 classes")
+        ax.set_title("Elevation PSD (Welch, one-sided, 1/12-octave band means) and "
+                     "ISO 8608 classes", fontsize="medium")
     else:
         ax.set_ylabel("Slope PSD Gs(n) [m]")
-        ax.set_title("Slope PSD (Welch, one-sided)")
+        ax.set_title("Slope PSD (Welch, one-sided, 1/12-octave band means)",
+                     fontsize="medium")
     ax.legend(loc="lower left", fontsize="x-small")
     return ax
 
@@ -118,6 +138,7 @@ def plot_straightedge(result: Any, *, ax: Any = None, units: str = "si") -> Any:
     ax.set_ylabel(f"Deviation [{eu}]")
     ax.set_title(f"Rolling straightedge, {result.length * fd:.4g} {du}")
     ax.legend(loc="best", fontsize="small")
+    plain_ticks(ax)
     return ax
 
 
@@ -156,7 +177,8 @@ def plot_profilograph(result: Any, *, ax: Any = None, units: str = "si") -> Any:
     ax.set_ylabel(f"Trace [{eu}]")
     ax.set_title(f"Profilograph trace, Profile Index {value:.3g} {unit}")
     ax.legend(loc="best", fontsize="small")
+    plain_ticks(ax)
     return ax
 
 
-__all__ = ["plot_profilograph", "plot_psd", "plot_straightedge"]
+__all__ = ["PSD_BANDS_PER_OCTAVE", "plot_profilograph", "plot_psd", "plot_straightedge"]

@@ -34,13 +34,16 @@ NAMES: dict[str, str] = {
 }
 
 
-def axis_label(key: str) -> str:
+def axis_label(key: str, unit: str | None = None) -> str:
     """Axis label of a sweep column with its unit, e.g. ``"Fault depth h [mm]"``.
 
     Parameters
     ----------
     key : str
         Column name ``<quantity>_<unit>`` (SI or US customary).
+    unit : str, optional
+        The unit the values are plotted in, when scaled from the key's
+        (:func:`jointride.plotting.measured.display_scale`: ``"µm/km"``).
 
     Returns
     -------
@@ -52,7 +55,8 @@ def axis_label(key: str) -> str:
     >>> axis_label("fault_in"), axis_label("psi_reduction")
     ('Fault depth h [in]', 'PSI reduction due to joints [PSI, 0-5 scale]')
     """
-    quantity, unit = split_key(key)
+    quantity, own = split_key(key)
+    unit = own if unit is None or not own else unit
     name = NAMES.get(quantity, quantity)
     return f"{name} [{unit}]" if unit else name
 
@@ -74,8 +78,10 @@ def plot_sweep(
     table : DataFrame
         A sweep table, SI or converted by :func:`jointride.units.to_us`.
     x, y : str
-        Column names; axes are labelled by :func:`axis_label`, values plotted as
-        they are in the table. [units of the columns]
+        Column names; axes are labelled by :func:`axis_label`. Values are plotted in
+        the columns' units, or scaled to one that needs no "1e-5" corner multiplier
+        (:func:`jointride.plotting.measured.display_scale`: an IRI increase of 1e-5
+        m/km is plotted as 10 µm/km, and the axis label says so). [units of the columns]
     ax : matplotlib Axes, optional
         Created if not given.
     group : str or None
@@ -91,14 +97,19 @@ def plot_sweep(
     """
     import matplotlib.pyplot as plt
 
+    from .measured import display_scale, plain_ticks
+
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
+    fx, ux = display_scale(table[x], split_key(x)[1] or "")
+    fy, uy = display_scale(table[y], split_key(y)[1] or "")
     groups = table.groupby(group) if group and group in table else [("", table)]
     for name, part in groups:
-        ax.plot(part[x], part[y], marker="o", ms=3,
+        ax.plot(part[x] * fx, part[y] * fy, marker="o", ms=3,
                 label=str(name) if name != "" else None, **style)
-    ax.set_xlabel(axis_label(x))
-    ax.set_ylabel(axis_label(y))
+    ax.set_xlabel(axis_label(x, ux))
+    ax.set_ylabel(axis_label(y, uy))
+    plain_ticks(ax)
     if (table[y] >= 0).all():
         ax.set_ylim(bottom=0)  # from zero, so small effects look small
     if title:

@@ -40,6 +40,66 @@ def _scales(units: str) -> tuple[float, str, float, str, float, str]:
     raise InputError(f"units={units!r}: expected 'si' or 'us'")
 
 
+def plain_ticks(ax: Any) -> Any:
+    """Tick labels of the values themselves: no offset ("+1.4") and no "1e-5" multiplier.
+
+    Matplotlib's default formatter moves a shared offset or power of ten into a
+    corner text that is easily missed (values of 1e-5 then read as 0 to 1); the
+    plots scale their values to a unit that needs neither (:func:`display_scale`).
+    Linear axes only (a log axis keeps its own labels).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        The axes.
+
+    Returns
+    -------
+    matplotlib Axes
+        ``ax``.
+    """
+    for axis, scale in (("x", ax.get_xscale()), ("y", ax.get_yscale())):
+        if scale == "linear":
+            ax.ticklabel_format(axis=axis, style="plain", useOffset=False)
+    return ax
+
+
+def display_scale(values: ArrayLike, unit: str) -> tuple[float, str]:
+    """The factor and unit to plot values in so their tick labels read without a multiplier.
+
+    Parameters
+    ----------
+    values : array_like
+        The values, in ``unit``.
+    unit : str
+        Their unit label (``"m/km"``, ``"in/mi"``, ``"mm"``, ...).
+
+    Returns
+    -------
+    (float, str)
+        ``(1.0, unit)`` when the largest magnitude is 0.01 or more (or there is
+        nothing finite); else 1e3 or 1e6 with ``"mm/km"``, ``"µm/km"`` for m/km,
+        ``"mil/mi"`` (0.001 in/mi) for in/mi, ``"10^-3 <unit>"``, ``"10^-6 <unit>"`` for
+        other units: the first that brings the largest to 1 or more. [-]
+
+    Examples
+    --------
+    >>> display_scale([1.2e-5, 3.4e-5], "m/km"), display_scale([0.5], "m/km")
+    ((1000000.0, 'µm/km'), (1.0, 'm/km'))
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    if big == 0.0 or big >= 0.01:
+        return 1.0, unit
+    names = {"m/km": ("mm/km", "µm/km"), "in/mi": ("mil/mi", "10^-6 in/mi")}.get(
+        unit, (f"10^-3 {unit}", f"10^-6 {unit}"))
+    for factor, name in zip((1e3, 1e6), names, strict=True):
+        if big * factor >= 1.0:
+            return factor, name
+    return 1e6, names[1]
+
+
 def new_axes(figsize: tuple[float, float] = (9.0, 3.5)) -> Any:
     """A fresh Axes on a new Figure (object-oriented API, no pyplot state).
 
@@ -151,6 +211,7 @@ def plot_profile(
     ax.set_title("Profile" + (" and joints" if joints is not None else ""))
     if any(n is not None for n in names) or joints is not None:
         ax.legend(loc="best", fontsize="small")
+    plain_ticks(ax)
     return ax
 
 
@@ -167,7 +228,8 @@ def plot_segments(
     Bars span each segment (width = its length); several channels are drawn
     side by side within the segment.  Invalid segments are drawn as an
     outlined, hatched bar of zero height marker ("x"); the partial last segment
-    is labelled.  ``threshold`` [m/km] draws a horizontal line.
+    is labelled.  ``threshold`` [m/km] draws a horizontal line.  The legend goes
+    beside the axes, where it covers no bar.
 
     Parameters
     ----------
@@ -222,7 +284,10 @@ def plot_segments(
     ax.set_ylabel(f"IRI [{iu}]")
     length = segs[0].segment_length * fd if segs else float("nan")
     ax.set_title(f"Fixed-interval IRI, {length:g} {du} segments")
-    ax.legend(loc="best", fontsize="small")
+    # beside the axes: the bars fill the plot, so no place inside is free of data
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+              fontsize="small")
+    plain_ticks(ax)
     return ax
 
 
@@ -275,6 +340,7 @@ def plot_continuous(
     ax.set_ylabel(f"IRI [{iu}]")
     ax.set_title(f"Continuous IRI, {window:.3g} {du} window")
     ax.legend(loc="best", fontsize="small")
+    plain_ticks(ax)
     return ax
 
 

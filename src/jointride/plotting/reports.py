@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
-from .measured import _scales, new_axes
+from .measured import _scales, new_axes, plain_ticks
 
 
 def plot_faults(
@@ -75,6 +75,7 @@ def plot_faults(
     ax.set_title("Fault at each joint (AASHTO R 36 sign)")
     if faults:
         ax.legend(loc="best", fontsize="small")
+    plain_ticks(ax)
     return ax
 
 

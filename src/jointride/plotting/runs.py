@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from .measured import _scales, new_axes
+from .measured import _scales, new_axes, plain_ticks
 
 
 def _ax(ax: Any, figsize: tuple[float, float] = (9.0, 3.5)) -> Any:
@@ -62,6 +62,7 @@ def plot_correlation(result: Any, ax: Any = None, units: str = "si") -> Any:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     ax.set_title(f"IRI-filtered cross-correlation {result.channel}".strip())
+    plain_ticks(ax)
     return ax
 
 
@@ -94,6 +95,7 @@ def plot_filtered(result: Any, ax: Any = None, units: str = "si") -> Any:
     ax.set_ylabel("suspension rate z1 - z3 [mm/m]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
+    plain_ticks(ax)
     return ax
 
 
@@ -130,6 +132,7 @@ def plot_grinding(result: Any, ax: Any = None, units: str = "si") -> Any:
     ax.legend(fontsize="small")
     ax.set_title(f"grinding: IRI {result.iri_before:.2f} -> {result.iri_after:.2f} m/km "
                  f"{getattr(result, 'channel', '')}".strip())
+    plain_ticks(ax)
     return ax
 
 
@@ -160,6 +163,7 @@ def plot_grind_iri(result: Any, ax: Any = None, units: str = "si") -> Any:
     ax.set_ylabel(f"IRI [{iu}]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
+    plain_ticks(ax)
     return ax
 
 

@@ -291,17 +291,48 @@ def longest_valid_run(y: NDArray) -> tuple[int, int]:
     return int(starts[k]), int(stops[k])
 
 
-def _third_octaves(n: NDArray, g: NDArray, band: tuple[float, float]) -> tuple[NDArray, NDArray]:
-    """Mean of ``g`` in one-third-octave bands centred on n0 2^(k/3) inside ``band``."""
-    k_lo = int(np.ceil(3.0 * np.log2(band[0] / N0)))
-    k_hi = int(np.floor(3.0 * np.log2(band[1] / N0)))
+def octave_band_means(n: ArrayLike, g: ArrayLike, band: tuple[float, float],
+                      per_octave: int = 3) -> tuple[NDArray, NDArray]:
+    """Mean of a spectrum in fractional-octave bands centred on n0 2^(k/per_octave).
+
+    One-third octaves are the bands :func:`fit_iso8608` fits; finer bands
+    (``per_octave=12``) make a plotted spectrum of joint harmonics readable.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies of the estimate. [cycles/m]
+    g : array_like
+        The spectrum at ``n``. [any unit]
+    band : (float, float)
+        Lowest and highest band centre considered. [cycles/m]
+    per_octave : int
+        Bands per octave (3: one-third octaves).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        Centres of the bands holding at least one estimate [cycles/m] and the mean of
+        ``g`` over each [unit of ``g``].
+
+    Examples
+    --------
+    >>> c, m = octave_band_means(np.array([0.09, 0.1, 0.11]), np.array([1.0, 2.0, 3.0]),
+    ...                          (0.1, 0.1))
+    >>> c.tolist(), m.tolist()
+    ([0.1], [2.0])
+    """
+    na, ga = np.asarray(n, dtype=float), np.asarray(g, dtype=float)
+    k_lo = int(np.ceil(per_octave * np.log2(band[0] / N0)))
+    k_hi = int(np.floor(per_octave * np.log2(band[1] / N0)))
+    half = 2.0 ** (1.0 / (2 * per_octave))
     centres, means = [], []
     for k in range(k_lo, k_hi + 1):
-        c = N0 * 2.0 ** (k / 3.0)
-        sel = (n >= c * 2.0 ** (-1 / 6)) & (n < c * 2.0 ** (1 / 6))
+        c = N0 * 2.0 ** (k / per_octave)
+        sel = (na >= c * 2.0 ** (-1.0 / (2 * per_octave))) & (na < c * half)
         if sel.any():
             centres.append(c)
-            means.append(float(np.mean(g[sel])))
+            means.append(float(np.mean(ga[sel])))
     return np.asarray(centres), np.asarray(means)
 
 
@@ -341,7 +372,7 @@ def fit_iso8608(
     lo, hi = float(band[0]), float(band[1])
     if not (0 < lo < hi and np.isfinite(hi)):
         raise InputError(f"fit band={band!r}: expected 0 < low < high cycles/m")
-    centres, means = _third_octaves(n, g, (lo, hi))
+    centres, means = octave_band_means(n, g, (lo, hi), 3)
     keep = means > 0
     centres, means = centres[keep], means[keep]
     if len(centres) < 3:
@@ -538,4 +569,4 @@ def profile_psd(
 
 __all__ = ["FIT_BAND", "IRI_WAVELENGTHS", "SPECTRUM_UNITS", "SpectrumResult", "band_rms",
            "fit_iso8608", "golden_car_slope_gain", "iso_class_of", "longest_valid_run",
-           "profile_psd"]
+           "octave_band_means", "profile_psd"]
