@@ -56,8 +56,8 @@ def test_iri_workbook_holds_the_json_values(files, tmp_path) -> None:
     assert res.exit_code == 0, res.output
     doc = json.loads(res.stdout)
     sheets = pd.read_excel(book, sheet_name=None)
-    assert {"results", "run", "notes", "files", "channels", "segments", "localized roughness", "PSI",
-            "warnings", "plots"} <= set(sheets)
+    assert {"results", "run", "notes", "files", "channels", "segments", "localized roughness",
+            "PSI", "warnings", "plots"} <= set(sheets)
     seg = sheets["segments"]
     json_segs = [s for f in doc["files"] for s in f["segments"]]
     assert len(seg) == len(json_segs)
@@ -278,7 +278,7 @@ def header_field(path, keyword):
 
 def table_of(ws):
     header = [c.value for c in ws[1]]
-    rows = [dict(zip(header, r)) for r in ws.iter_rows(min_row=2, values_only=True)]
+    rows = [dict(zip(header, r, strict=True)) for r in ws.iter_rows(min_row=2, values_only=True)]
     return header, rows
 
 
@@ -303,7 +303,7 @@ def test_faults_results_sheet_is_the_json(tmp_path, units) -> None:
     title, date = header_field(EXAMPLE, "TITLE"), header_field(EXAMPLE, "SURVDATE")
     to_in_per_mi = IN_PER_MI_PER_M_PER_KM if units == "si" else 1.0
     to_in = 1 / 25.4 if units == "si" else 1.0
-    for row, (name, ch) in zip(rows, rec["channels"].items()):
+    for row, (name, ch) in zip(rows[:2], rec["channels"].items(), strict=True):
         assert (row["title"], row["survey date"], row["channel"]) == (title, date, name)
         iri = ch["model"][f"iri_measured{ik}"]
         assert same([row[f"IRI [{iu}]"], row["PSI [0-5 scale]"], row[f"mean |fault| [{fu}]"],

@@ -48,7 +48,8 @@ def survey_header(metadata: Mapping[str, Any]) -> dict[str, str]:
     """
     out: dict[str, str] = {}
     title = metadata.get("TITLE")
-    head = metadata.get("head") if isinstance(metadata.get("head"), Mapping) else {}
+    raw = metadata.get("head")
+    head: Mapping[str, Any] = raw if isinstance(raw, Mapping) else {}
     if not title and head:
         title = " ".join(str(head[k]) for k in ("highway", "lane") if head.get(k))
     if title and str(title).strip():

@@ -753,6 +753,11 @@ def build_workbook(
         sheet = wb.create_sheet(_sheet_name(name, used))
         _write_rows(sheet, header, ([_cell(r.get(k)) for k in keys] for r in table.rows),
                     formats)
+        if not columns:  # the results: printed landscape, one page wide
+            sheet.page_setup.orientation = "landscape"
+            sheet.page_setup.fitToWidth, sheet.page_setup.fitToHeight = 1, 0
+            sheet.sheet_properties.pageSetUpPr.fitToPage = True
+            sheet.print_options.gridLines = True
         columns += [[sheet.title, h, k, _meaning(k, system)]
                     for h, k in zip(header, keys, strict=True)]
     notes = [["all sheets", "units", "", _system_text(system) + "; each column's unit is in "

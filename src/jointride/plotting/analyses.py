@@ -27,7 +27,6 @@ from ..model.roughness import ISO_CLASSES, N0
 from ..units import us_key
 from .measured import _scales, new_axes, plain_ticks
 
-
 #: Bands per octave of the plotted spectra (:func:`plot_psd`).
 PSD_BANDS_PER_OCTAVE = 12
 
