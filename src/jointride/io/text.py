@@ -12,9 +12,11 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..atomic import atomic_write, atomic_write_text
 from ..checks import csv_cell
@@ -181,233 +183,45 @@ def read_text(
                 resample=resample))
     metadata: dict[str, Any] = {}
     written: dict[str, Any] = {}  # what write_csv recorded about the file itself
-    written_line: int | None = None
     handle, _, bom = open_regular(path)
-    encoding = "utf-8" if bom else "latin-1"
     with handle:
-        line_no = 0
-        offset = bom
-        first_data: str | None = None
-        while True:
-            raw = read_header_line(handle, src, line_no + 1)
-            if not raw:
-                break
-            line_no += 1
-            text = raw.decode(encoding, errors="replace").rstrip("\r\n")
-            if text.lstrip().startswith("#"):
-                body = text.lstrip()[1:].strip()
-                for tag, target in (("metadata:", metadata), ("jointride:", written)):
-                    if body.startswith(tag):
-                        try:
-                            loaded = json.loads(body[len(tag):])
-                        except json.JSONDecodeError as exc:
-                            raise FormatError(src, line_no, f"bad {tag} JSON: {exc}") from None
-                        except RecursionError:
-                            raise FormatError(src, line_no,
-                                              f"bad {tag} JSON: nested too deeply") from None
-                        if not isinstance(loaded, dict):
-                            raise FormatError(src, line_no, f"{tag} expected a JSON object")
-                        target.update(loaded)
-                        if tag == "jointride:":
-                            written_line = line_no
-                offset += len(raw)
-                continue
-            if text.strip() == "":
-                offset += len(raw)
-                continue
-            first_data = text
-            break
-        if first_data is None:
-            raise FormatError(src, None, "no data: the file is empty or only comments")
-        if "\r" in first_data:
-            raise FormatError(src, line_no, _LONE_CR)
-        sep = delimiter if delimiter is not None else _sniff(first_data)
-        from ._fastparse import count_fields
-
-        nfields = count_fields(first_data.encode("utf-8", errors="replace"), sep)
-        if nfields > MAX_COLUMNS:
-            raise FormatError(src, line_no, f"{nfields} columns: expected at most {MAX_COLUMNS}")
-        toks = _tokens(first_data, sep)
-        if sep is not None and toks and toks[-1] == "":
-            toks = toks[:-1]
-        has_header = header if header is not None else not all(_is_number(t) for t in toks)
-        if has_header:
-            col_names = [t.strip().strip('"').strip("'") for t in toks]
-            if names is not None:
-                raise InputError(f"{src}: names: give names only for a file without a header row")
-            data_offset = offset + len(raw)
-            data_line = line_no + 1
-        else:
-            col_names = list(names) if names is not None else [str(i) for i in range(len(toks))]
-            data_offset = offset
-            data_line = line_no
+        head = _read_head(src, handle, bom, metadata, written)
+        sep = delimiter if delimiter is not None else _sniff(head.first_data)
+        col_names, has_header, data_offset, data_line = _column_names(
+            src, head, sep, header, names)
         ncols = len(col_names)
-        if ncols == 0:
-            raise FormatError(src, line_no, "no columns found")
-        _no_duplicates(src, line_no, "column names", col_names)
         side = _read_sidecar(src, col_names, written, metadata)
-        stated = _written_fields(src, written_line if side is None else None, written)
+        stated = _written_fields(src, head.written_line if side is None else None, written)
         # how this read split the fields (a sidecar's entry was an earlier read's); a file
         # write_csv wrote has its own delimiter, not a guess
         metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
                                  "inferred": delimiter is None and not written}
         values = read_block(src, handle, data_offset, data_line, ncols, sep,
                             require_line_end=True, expected_rows=stated.get("n_samples"))
-    if "n_samples" in stated and values.shape[0] != stated["n_samples"]:
-        what = "truncated data" if values.shape[0] < stated["n_samples"] else "extra data rows"
-        where = (f"its metadata sidecar {side}" if side is not None
-                 else f"the '# jointride:' line (line {written_line})")
-        hint = " (the file is cut, or was edited: remove the sidecar to read it as it is)"
-        raise FormatError(
-            src, data_line + values.shape[0] - 1,
-            f"{what}: found {values.shape[0]} data rows, {where} gives "
-            f"n_samples={stated['n_samples']}" + (hint if side is not None else ""))
-    if values.shape[0] < 2:
-        raise FormatError(src, data_line, f"found {values.shape[0]} data rows, need at least 2")
-    # distance column
-    dcol: int | None = None
-    if distance_column is not None:
-        dcol = _pick(distance_column, col_names, "distance_column", src)
-        if spacing is not None:
-            raise InputError(f"{src}: spacing: give either distance_column or spacing, not both")
-    elif spacing is None:
-        for i, n in enumerate(col_names):
-            if base_name(n) in DISTANCE_NAMES:
-                dcol = i
-                break
-        if dcol is None and not has_header and ncols >= 2 and _increasing(values[:, 0]):
-            dcol = 0
-            metadata["distance_column_inferred"] = (
-                "0 (the file has no header row and its first column increases)")
-        if dcol is None:
-            raise InputError(
-                f"{src}: no distance column found among {', '.join(col_names)}; "
-                "give distance_column= or spacing= (CLI: --distance-column or --spacing)"
-            )
-    elif columns is None:
-        named = [n for n in col_names if base_name(n) in DISTANCE_NAMES]
-        if named:
-            raise InputError(
-                f"spacing={spacing!r}: {src} has a distance column {named[0]!r}; give "
-                "distance_column= or spacing=, not both (or list the elevation columns= )")
+    _check_row_count(src, values, data_line, stated, side, head.written_line)
+    dcol = _distance_column(src, values, col_names, has_header, distance_column, spacing,
+                            columns, metadata)
     if resample is not None:
         if dcol is None:
             raise InputError(f"resample={resample!r}: needs a distance column, not spacing=")
         if not (np.isfinite(resample) and resample > 0):
             raise InputError(f"resample={resample!r}: expected a sample interval > 0 m")
-    if columns is None:
-        ecols = [i for i in range(ncols) if i != dcol]
-    else:
-        ecols = [_pick(c, col_names, "columns", src) for c in columns]
-        if dcol is not None and dcol in ecols:
-            raise InputError(f"{src}: columns={list(columns)!r}: includes the distance column")
-    if not ecols:
-        raise InputError(f"{src}: no elevation columns; columns are {', '.join(col_names)}")
+    ecols = _elevation_columns(src, col_names, columns, dcol)
 
-    # units: given, else recorded by write_csv, else carried by the column names, else metres
-    assumed = []
-    if elevation_unit is None:
-        elevation_unit = written.get("elevation_unit") or _infer_unit(
-            src, [col_names[i] for i in ecols], "elevation")
-        if elevation_unit is None:
-            elevation_unit = "m"
-            assumed.append("elevation")
-    if distance_unit is None:
-        distance_unit = written.get("distance_unit") or (
-            _infer_unit(src, [col_names[dcol]], "distance") if dcol is not None else None)
-        if distance_unit is None:
-            distance_unit = "m"
-            assumed.append("distance")
-    elevation_unit, distance_unit = str(elevation_unit), str(distance_unit)
+    elevation_unit, distance_unit, assumed = _units(
+        src, elevation_unit, distance_unit, written, col_names, ecols, dcol)
     efac = length_factor(elevation_unit)
     dfac = length_factor(distance_unit)
 
     if dcol is not None:
-        with np.errstate(over="ignore"):  # an overflow is refused just below
-            dist = values[:, dcol] * dfac
-        bad = np.flatnonzero(np.isinf(dist) | (np.abs(dist) > 1e12))
-        if bad.size:
-            raise FormatError(src, data_line + int(bad[0]),
-                              f"distance {float(values[int(bad[0]), dcol])!r} "
-                              f"{distance_unit} is out of range (at most 1e12 m)")
-        bad = np.flatnonzero(~np.isfinite(dist))
-        if bad.size:
-            raise FormatError(src, data_line + int(bad[0]), "distance value is missing (NaN)")
-        steps = np.diff(dist)
-        bad = np.flatnonzero(steps <= 0)
-        if bad.size:
-            i = int(bad[0]) + 1
-            raise FormatError(
-                src, data_line + i,
-                f"distance {float(values[i, dcol])!r} does not increase from "
-                f"{float(values[i - 1, dcol])!r}",
-            )
-        dx = (dist[-1] - dist[0]) / (len(dist) - 1)
-        dev = np.abs(dist - (dist[0] + dx * np.arange(len(dist))))
-        worst = int(np.argmax(dev))
-        typical = float(np.median(steps))
-        jumps = np.flatnonzero(np.abs(steps - typical) > spacing_tolerance * typical)
-        if resample is not None:
-            values, dist, metadata["resampled"] = _resample(values, dist, dcol, float(resample))
-            dx = float(resample)
-        elif jumps.size:  # the first station whose interval is off the typical one
-            i = int(jumps[0]) + 1
-            raise FormatError(
-                src, data_line + i,
-                f"distances are not evenly spaced: distance {float(values[i, dcol])!r} is "
-                f"{steps[i - 1] / dfac:.6g} {distance_unit} after {float(values[i - 1, dcol])!r}"
-                f", the typical interval being {typical / dfac:.6g} {distance_unit} (tolerance "
-                f"{spacing_tolerance:g} interval); resample them explicitly with resample= "
-                "(CLI: --resample)",
-            )
-        elif dev[worst] > spacing_tolerance * dx:
-            raise FormatError(
-                src, data_line + worst,
-                f"distances are not evenly spaced: distance {float(values[worst, dcol])!r} is "
-                f"{dev[worst] / dx:.3g} intervals off the grid of mean interval "
-                f"{dx / dfac:.6g} {distance_unit} (tolerance {spacing_tolerance:g} interval); "
-                "resample them explicitly with resample= (CLI: --resample)",
-            )
-        if not np.isfinite(dx) or not np.isfinite(dev[worst]):
-            raise FormatError(src, data_line, f"distances from {float(values[0, dcol])!r} to "
-                              f"{float(values[-1, dcol])!r} {distance_unit} are out of range")
-        check_spacing(src, data_line, "mean distance interval", float(dx / dfac),
-                      distance_unit, dfac)
-        check_start(src, data_line, "first distance", float(values[0, dcol]), distance_unit,
-                    dfac)
-        step = float(dx)
-        first = float(dist[0])
-        # write_csv records the exact spacing and start: use them when they agree
-        exact_dx, exact_x0 = written.get("spacing_m"), written.get("start_m")
-        if (resample is None and isinstance(exact_dx, (int, float))
-                and isinstance(exact_x0, (int, float))):
-            if abs(exact_dx - step) <= 1e-6 * step and abs(exact_x0 - first) <= 1e-3 * step:
-                step, first = float(exact_dx), float(exact_x0)
+        values, step, first = _distance_grid(
+            src, values, data_line, dcol, distance_unit, dfac, spacing_tolerance, resample,
+            written, metadata)
     else:
-        if (isinstance(spacing, bool) or not isinstance(spacing, (int, float, np.number))
-                or not np.isfinite(spacing) or spacing <= 0):
-            raise InputError(f"{src}: spacing={spacing!r}: expected a sample interval > 0")
-        try:
-            check_spacing(src, None, "spacing", float(spacing), distance_unit, dfac)
-            step = float(spacing) * dfac
-            if start is not None:
-                if isinstance(start, bool) or not isinstance(start, (int, float, np.number)):
-                    raise InputError(f"{src}: start={start!r}: expected a distance")
-                check_start(src, None, "start", float(start), distance_unit, dfac)
-                first = float(start) * dfac
-            else:
-                first = float(written.get("start_m", 0.0))
-        except FormatError as exc:
-            raise InputError(str(exc)) from None
+        step, first = _given_grid(src, spacing, start, distance_unit, dfac, written)
     elev = values[:, ecols]
     del values
-    if efac != 1.0:
-        with np.errstate(over="ignore"):  # an overflow is refused just below
-            elev *= efac
-        big = np.flatnonzero(np.isinf(elev).any(axis=1))
-        if big.size:
-            raise FormatError(src, data_line + int(big[0]), f"elevation out of range in "
-                              f"{elevation_unit} (beyond float64 in metres)")
+    _to_metres(src, elev, data_line, elevation_unit, efac)
     metadata.update(
         {
             "format": "text",
@@ -425,6 +239,279 @@ def read_text(
         elevation=elev, spacing=step, channels=channels, start=first,
         metadata=metadata, source=src,
     )
+
+
+def _units(src: str, elevation_unit: str | None, distance_unit: str | None,
+           written: dict[str, Any], col_names: list[str], ecols: list[int],
+           dcol: int | None) -> tuple[str, str, list[str]]:
+    """The elevation and distance units: given, else recorded by :func:`write_csv`, else
+    carried by the column names, else metres (listed in the third value, as assumed)."""
+    assumed = []
+    if elevation_unit is None:
+        elevation_unit = written.get("elevation_unit") or _infer_unit(
+            src, [col_names[i] for i in ecols], "elevation")
+        if elevation_unit is None:
+            elevation_unit = "m"
+            assumed.append("elevation")
+    if distance_unit is None:
+        distance_unit = written.get("distance_unit") or (
+            _infer_unit(src, [col_names[dcol]], "distance") if dcol is not None else None)
+        if distance_unit is None:
+            distance_unit = "m"
+            assumed.append("distance")
+    return str(elevation_unit), str(distance_unit), assumed
+
+
+def _to_metres(src: str, elev: NDArray, data_line: int, unit: str, factor: float) -> None:
+    """Scale the elevations to metres in place; refuse one that overflows float64."""
+    if factor == 1.0:
+        return
+    with np.errstate(over="ignore"):  # an overflow is refused just below
+        elev *= factor
+    big = np.flatnonzero(np.isinf(elev).any(axis=1))
+    if big.size:
+        raise FormatError(src, data_line + int(big[0]), f"elevation out of range in "
+                          f"{unit} (beyond float64 in metres)")
+
+
+@dataclass
+class _Head:
+    """Where the data of a text file begin, after its comment lines (:func:`_read_head`)."""
+
+    first_data: str  # the first non-comment, non-blank line, without its line end
+    raw: bytes  # the same line as read, with its line end
+    line_no: int  # its 1-based number
+    offset: int  # its byte offset
+    written_line: int | None  # the line of a ``# jointride:`` comment, if any
+
+
+def _read_head(src: str, handle: Any, bom: int, metadata: dict[str, Any],
+               written: dict[str, Any]) -> _Head:
+    """Read the comment lines before the data; fill ``metadata`` (``# metadata: {...}``) and
+    ``written`` (``# jointride: {...}``); stop at the first data line."""
+    encoding = "utf-8" if bom else "latin-1"
+    written_line: int | None = None
+    line_no = 0
+    offset = bom
+    while True:
+        raw = read_header_line(handle, src, line_no + 1)
+        if not raw:
+            break
+        line_no += 1
+        text = raw.decode(encoding, errors="replace").rstrip("\r\n")
+        if text.lstrip().startswith("#"):
+            body = text.lstrip()[1:].strip()
+            for tag, target in (("metadata:", metadata), ("jointride:", written)):
+                if body.startswith(tag):
+                    target.update(_comment_json(src, line_no, tag, body[len(tag):]))
+                    if tag == "jointride:":
+                        written_line = line_no
+            offset += len(raw)
+            continue
+        if text.strip() == "":
+            offset += len(raw)
+            continue
+        if "\r" in text:
+            raise FormatError(src, line_no, _LONE_CR)
+        return _Head(text, raw, line_no, offset, written_line)
+    raise FormatError(src, None, "no data: the file is empty or only comments")
+
+
+def _comment_json(src: str, line_no: int, tag: str, text: str) -> dict[str, Any]:
+    """The JSON object of a ``# metadata:`` or ``# jointride:`` comment line."""
+    try:
+        loaded = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise FormatError(src, line_no, f"bad {tag} JSON: {exc}") from None
+    except RecursionError:
+        raise FormatError(src, line_no, f"bad {tag} JSON: nested too deeply") from None
+    if not isinstance(loaded, dict):
+        raise FormatError(src, line_no, f"{tag} expected a JSON object")
+    return loaded
+
+
+def _column_names(src: str, head: _Head, sep: str | None, header: bool | None,
+                  names: Sequence[str] | None) -> tuple[list[str], bool, int, int]:
+    """The column names, whether the first line is a header row, and where the data
+    start (byte offset, 1-based line)."""
+    from ._fastparse import count_fields
+
+    nfields = count_fields(head.first_data.encode("utf-8", errors="replace"), sep)
+    if nfields > MAX_COLUMNS:
+        raise FormatError(src, head.line_no,
+                          f"{nfields} columns: expected at most {MAX_COLUMNS}")
+    toks = _tokens(head.first_data, sep)
+    if sep is not None and toks and toks[-1] == "":
+        toks = toks[:-1]
+    has_header = header if header is not None else not all(_is_number(t) for t in toks)
+    if has_header:
+        col_names = [t.strip().strip('"').strip("'") for t in toks]
+        if names is not None:
+            raise InputError(f"{src}: names: give names only for a file without a header row")
+        data_offset, data_line = head.offset + len(head.raw), head.line_no + 1
+    else:
+        col_names = list(names) if names is not None else [str(i) for i in range(len(toks))]
+        data_offset, data_line = head.offset, head.line_no
+    if not col_names:
+        raise FormatError(src, head.line_no, "no columns found")
+    _no_duplicates(src, head.line_no, "column names", col_names)
+    return col_names, has_header, data_offset, data_line
+
+
+def _check_row_count(src: str, values: NDArray, data_line: int, stated: dict[str, Any],
+                     side: str | None, written_line: int | None) -> None:
+    """Refuse fewer (or more) rows than :func:`write_csv` recorded, and fewer than two."""
+    if "n_samples" in stated and values.shape[0] != stated["n_samples"]:
+        what = "truncated data" if values.shape[0] < stated["n_samples"] else "extra data rows"
+        where = (f"its metadata sidecar {side}" if side is not None
+                 else f"the '# jointride:' line (line {written_line})")
+        hint = " (the file is cut, or was edited: remove the sidecar to read it as it is)"
+        raise FormatError(
+            src, data_line + values.shape[0] - 1,
+            f"{what}: found {values.shape[0]} data rows, {where} gives "
+            f"n_samples={stated['n_samples']}" + (hint if side is not None else ""))
+    if values.shape[0] < 2:
+        raise FormatError(src, data_line, f"found {values.shape[0]} data rows, need at least 2")
+
+
+def _distance_column(src: str, values: NDArray, col_names: list[str], has_header: bool,
+                     distance_column: str | int | None, spacing: float | None,
+                     columns: Sequence[str | int] | None,
+                     metadata: dict[str, Any]) -> int | None:
+    """The distance column's index (given, named like a distance, or an increasing first
+    column of a file without a header row), or None with ``spacing=``."""
+    dcol: int | None = None
+    if distance_column is not None:
+        dcol = _pick(distance_column, col_names, "distance_column", src)
+        if spacing is not None:
+            raise InputError(f"{src}: spacing: give either distance_column or spacing, not both")
+    elif spacing is None:
+        for i, n in enumerate(col_names):
+            if base_name(n) in DISTANCE_NAMES:
+                dcol = i
+                break
+        if (dcol is None and not has_header and len(col_names) >= 2
+                and _increasing(values[:, 0])):
+            dcol = 0
+            metadata["distance_column_inferred"] = (
+                "0 (the file has no header row and its first column increases)")
+        if dcol is None:
+            raise InputError(
+                f"{src}: no distance column found among {', '.join(col_names)}; "
+                "give distance_column= or spacing= (CLI: --distance-column or --spacing)"
+            )
+    elif columns is None:
+        named = [n for n in col_names if base_name(n) in DISTANCE_NAMES]
+        if named:
+            raise InputError(
+                f"spacing={spacing!r}: {src} has a distance column {named[0]!r}; give "
+                "distance_column= or spacing=, not both (or list the elevation columns= )")
+    return dcol
+
+
+def _elevation_columns(src: str, col_names: list[str], columns: Sequence[str | int] | None,
+                       dcol: int | None) -> list[int]:
+    """The elevation columns' indices: those given, else every column but the distance."""
+    if columns is None:
+        ecols = [i for i in range(len(col_names)) if i != dcol]
+    else:
+        ecols = [_pick(c, col_names, "columns", src) for c in columns]
+        if dcol is not None and dcol in ecols:
+            raise InputError(f"{src}: columns={list(columns)!r}: includes the distance column")
+    if not ecols:
+        raise InputError(f"{src}: no elevation columns; columns are {', '.join(col_names)}")
+    return ecols
+
+
+def _distance_grid(
+    src: str, values: NDArray, data_line: int, dcol: int, distance_unit: str, dfac: float,
+    spacing_tolerance: float, resample: float | None, written: dict[str, Any],
+    metadata: dict[str, Any],
+) -> tuple[NDArray, float, float]:
+    """The values (resampled if asked), the sample interval [m] and the start [m] of a file
+    with a distance column; distances that are no plausible uniform grid are refused."""
+    with np.errstate(over="ignore"):  # an overflow is refused just below
+        dist = values[:, dcol] * dfac
+    bad = np.flatnonzero(np.isinf(dist) | (np.abs(dist) > 1e12))
+    if bad.size:
+        raise FormatError(src, data_line + int(bad[0]),
+                          f"distance {float(values[int(bad[0]), dcol])!r} "
+                          f"{distance_unit} is out of range (at most 1e12 m)")
+    bad = np.flatnonzero(~np.isfinite(dist))
+    if bad.size:
+        raise FormatError(src, data_line + int(bad[0]), "distance value is missing (NaN)")
+    steps = np.diff(dist)
+    bad = np.flatnonzero(steps <= 0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise FormatError(
+            src, data_line + i,
+            f"distance {float(values[i, dcol])!r} does not increase from "
+            f"{float(values[i - 1, dcol])!r}",
+        )
+    dx = (dist[-1] - dist[0]) / (len(dist) - 1)
+    dev = np.abs(dist - (dist[0] + dx * np.arange(len(dist))))
+    worst = int(np.argmax(dev))
+    typical = float(np.median(steps))
+    jumps = np.flatnonzero(np.abs(steps - typical) > spacing_tolerance * typical)
+    if resample is not None:
+        values, dist, metadata["resampled"] = _resample(values, dist, dcol, float(resample))
+        dx = float(resample)
+    elif jumps.size:  # the first station whose interval is off the typical one
+        i = int(jumps[0]) + 1
+        raise FormatError(
+            src, data_line + i,
+            f"distances are not evenly spaced: distance {float(values[i, dcol])!r} is "
+            f"{steps[i - 1] / dfac:.6g} {distance_unit} after {float(values[i - 1, dcol])!r}"
+            f", the typical interval being {typical / dfac:.6g} {distance_unit} (tolerance "
+            f"{spacing_tolerance:g} interval); resample them explicitly with resample= "
+            "(CLI: --resample)",
+        )
+    elif dev[worst] > spacing_tolerance * dx:
+        raise FormatError(
+            src, data_line + worst,
+            f"distances are not evenly spaced: distance {float(values[worst, dcol])!r} is "
+            f"{dev[worst] / dx:.3g} intervals off the grid of mean interval "
+            f"{dx / dfac:.6g} {distance_unit} (tolerance {spacing_tolerance:g} interval); "
+            "resample them explicitly with resample= (CLI: --resample)",
+        )
+    if not np.isfinite(dx) or not np.isfinite(dev[worst]):
+        raise FormatError(src, data_line, f"distances from {float(values[0, dcol])!r} to "
+                          f"{float(values[-1, dcol])!r} {distance_unit} are out of range")
+    check_spacing(src, data_line, "mean distance interval", float(dx / dfac),
+                  distance_unit, dfac)
+    check_start(src, data_line, "first distance", float(values[0, dcol]), distance_unit,
+                dfac)
+    step = float(dx)
+    first = float(dist[0])
+    # write_csv records the exact spacing and start: use them when they agree
+    exact_dx, exact_x0 = written.get("spacing_m"), written.get("start_m")
+    if (resample is None and isinstance(exact_dx, (int, float))
+            and isinstance(exact_x0, (int, float))):
+        if abs(exact_dx - step) <= 1e-6 * step and abs(exact_x0 - first) <= 1e-3 * step:
+            step, first = float(exact_dx), float(exact_x0)
+    return values, step, first
+
+
+def _given_grid(src: str, spacing: Any, start: Any, distance_unit: str, dfac: float,
+                written: dict[str, Any]) -> tuple[float, float]:
+    """The sample interval [m] and the start [m] given as ``spacing=`` and ``start=``."""
+    if (isinstance(spacing, bool) or not isinstance(spacing, (int, float, np.number))
+            or not np.isfinite(spacing) or spacing <= 0):
+        raise InputError(f"{src}: spacing={spacing!r}: expected a sample interval > 0")
+    try:
+        check_spacing(src, None, "spacing", float(spacing), distance_unit, dfac)
+        step = float(spacing) * dfac
+        if start is not None:
+            if isinstance(start, bool) or not isinstance(start, (int, float, np.number)):
+                raise InputError(f"{src}: start={start!r}: expected a distance")
+            check_start(src, None, "start", float(start), distance_unit, dfac)
+            first = float(start) * dfac
+        else:
+            first = float(written.get("start_m", 0.0))
+    except FormatError as exc:
+        raise InputError(str(exc)) from None
+    return step, first
 
 
 def write_csv(
