@@ -286,175 +286,262 @@ def _drive(
     ``--xlsx`` gathers the records (and plots) of all files into one workbook written at
     the end; ``--pdf`` writes each file's report as it finishes (:mod:`.reports`).
     """
-    import dataclasses
-    import json
-
-    from ..atomic import remove_stale_temps
-    from ..batch import (
-        BatchResult,
-        CsvStream,
-        ParquetSink,
-        Progress,
-        atomic_write_bytes,
-        connect,
-        iter_results,
-        json_ready,
-    )
-    from ..export.collect import WorkbookCollector
-    from .reports import pdf_file, pdf_target
+    from ..batch import iter_results
 
     if resume and parquet_dir is None:
         raise click.UsageError("--resume needs --parquet DIR (the completed files are read "
                                "from there)")
-    batch = BatchResult()
-    client = None
-    if scheduler is not None:
-        try:
-            client = connect(scheduler)
-        except InputError as exc:
-            raise click.BadParameter(str(exc), param_hint="--scheduler") from None
-        if dataclasses.is_dataclass(job) and not isinstance(job, type) and hasattr(job, "cwd"):
-            job = dataclasses.replace(job, cwd=os.getcwd())
-    sink: Any = None
-    csvs: dict[str, Any] = {}  # dataset -> CsvStream: the first to --csv, others beside it
-    targets = {d: (csv_out if i == 0 else _dataset_csv(csv_out, d))
-               for i, d in enumerate(datasets)} if csv_out is not None else {}
-    bar = Progress(len(files), enabled=False if quiet else None)
-    pdf_to = pdf_target(pdf, len(files))
-    book = WorkbookCollector(command, units) if xlsx is not None else None
-    pdf_used: set[str] = set()
+    client = _connect(scheduler)
+    if client is not None:
+        job = _with_cwd(job)
+    out = _Outputs(command, units, as_json, csv_out, parquet_dir, plot_dir, datasets,
+                   len(files), quiet, xlsx, pdf)
+    try:
+        job = out.open(job)
+        n_workers = _auto_workers(len(files)) if workers is None else workers
+        skip = out.sink.done if (resume and out.sink is not None) else None
+        run = out.runner(job, client is None and n_workers > 1)
+        for res in iter_results(files, run, workers=n_workers, scheduler=client, skip=skip):
+            out.add(res)
+        out.close()
+    finally:
+        out.abort()
+        if client is not None:
+            client.close()
+    out.finish()
 
-    def out_fail(output: str, exc: BaseException | str, path: str = "") -> None:
-        e = batch.add_output_failure(output, exc, path)
+
+def _connect(scheduler: str | None) -> Any:
+    """The Dask client of ``--scheduler``, or None without it."""
+    from ..batch import connect
+
+    if scheduler is None:
+        return None
+    try:
+        return connect(scheduler)
+    except InputError as exc:
+        raise click.BadParameter(str(exc), param_hint="--scheduler") from None
+
+
+def _with_cwd(job: Any) -> Any:
+    """``job`` with this directory, for workers on other machines (relative paths)."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(job) and not isinstance(job, type) and hasattr(job, "cwd"):
+        return dataclasses.replace(job, cwd=os.getcwd())
+    return job
+
+
+class _Outputs:
+    """The outputs of one run of a file command, written as each file's result arrives.
+
+    :meth:`open` prepares them (Parquet sink, plot and PDF directories, CSV streams, the
+    JSON document's head), :meth:`add` writes one file's result, :meth:`close` commits
+    them (CSV renamed into place, workbook, JSON tail), :meth:`abort` drops what was not
+    committed, :meth:`finish` prints the summary and exits with the batch's status.
+    """
+
+    def __init__(self, command: str, units: str, as_json: bool, csv_out: str | None,
+                 parquet_dir: str | None, plot_dir: str | None, datasets: tuple[str, ...],
+                 n_files: int, quiet: bool, xlsx: str | None, pdf: str | None) -> None:
+        from ..batch import BatchResult, Progress
+        from ..export.collect import WorkbookCollector
+        from .reports import pdf_target
+
+        self.command, self.units, self.as_json = command, units, as_json
+        self.csv_out, self.parquet_dir, self.plot_dir = csv_out, parquet_dir, plot_dir
+        self.datasets, self.xlsx = datasets, xlsx
+        self.batch = BatchResult()
+        self.sink: Any = None
+        self.csvs: dict[str, Any] = {}  # dataset -> CsvStream: the first to --csv, others beside
+        self.targets = {d: (csv_out if i == 0 else _dataset_csv(csv_out, d))
+                        for i, d in enumerate(datasets)} if csv_out is not None else {}
+        self.bar = Progress(n_files, enabled=False if quiet else None)
+        self.pdf_to = pdf_target(pdf, n_files)
+        self.book = WorkbookCollector(command, units) if xlsx is not None else None
+        self.pdf_used: set[str] = set()
+        self.used: set[str] = set()
+        self.n_records = 0
+
+    def fail(self, output: str, exc: BaseException | str, path: str = "") -> None:
+        """Record an output that could not be written, and say so on stderr."""
+        e = self.batch.add_output_failure(output, exc, path)
         kind = f"{e['error_type']}: " if e["error_type"] else ""
         where = f" (for {path})" if path else ""
-        bar.echo(f"jointride: output {output} not written{where}: {kind}{e['error']}", err=True)
+        self.bar.echo(f"jointride: output {output} not written{where}: {kind}{e['error']}",
+                      err=True)
 
-    try:
-        if parquet_dir is not None:
+    def _directory(self, path: str) -> bool:
+        """Make an output directory and remove the files a killed run half-wrote."""
+        from ..atomic import remove_stale_temps
+
+        try:
+            os.makedirs(path, exist_ok=True)
+            remove_stale_temps(path)
+        except OSError as exc:
+            self.fail(path, exc)
+            return False
+        return True
+
+    def open(self, job: Any) -> Any:
+        """Prepare every output; returns ``job`` without the plots or PDFs that have no
+        directory to go to."""
+        import dataclasses
+
+        from ..batch import CsvStream, ParquetSink
+
+        if self.parquet_dir is not None:
             try:
-                sink = ParquetSink(parquet_dir, datasets, options=_job_options(job))
+                self.sink = ParquetSink(self.parquet_dir, self.datasets,
+                                        options=_job_options(job))
             except InputError as exc:
                 raise click.BadParameter(str(exc), param_hint="--parquet") from None
             except OSError as exc:
-                out_fail(parquet_dir, exc)
-        if plot_dir is not None:
+                self.fail(self.parquet_dir, exc)
+        if self.plot_dir is not None and not self._directory(self.plot_dir):
+            self.plot_dir = None
+            job = dataclasses.replace(job, plot=self.book is not None and job.plot)
+        if (self.pdf_to is not None and self.pdf_to[0] == "dir"
+                and not self._directory(self.pdf_to[1])):
+            self.pdf_to = None
+            job = dataclasses.replace(job, pdf=False)
+        for dataset, target in self.targets.items():
             try:
-                os.makedirs(plot_dir, exist_ok=True)
-                remove_stale_temps(plot_dir)  # PNGs half-written by a killed run
-            except OSError as exc:
-                out_fail(plot_dir, exc)
-                plot_dir = None
-                job = dataclasses.replace(job, plot=book is not None and job.plot)
-        if pdf_to is not None and pdf_to[0] == "dir":
-            try:
-                os.makedirs(pdf_to[1], exist_ok=True)
-                remove_stale_temps(pdf_to[1])
-            except OSError as exc:
-                out_fail(pdf_to[1], exc)
-                pdf_to = None
-                job = dataclasses.replace(job, pdf=False)
-        for dataset, target in targets.items():
-            try:
-                csvs[dataset] = CsvStream(target)
+                self.csvs[dataset] = CsvStream(target)
             except (OSError, InputError) as exc:
-                out_fail(target, exc)
-        if as_json:
-            click.echo(f'{{\n  "command": "{command}",\n  "units": "{units}",\n  "files": [',
-                       nl=False)
-        n_records = 0
-        used: set[str] = set()
-        n_workers = _auto_workers(len(files)) if workers is None else workers
-        skip = sink.done if (resume and sink is not None) else None
-        run = job
-        if sink is not None and client is None and n_workers > 1:  # parts written by workers
+                self.fail(target, exc)
+        if self.as_json:
+            click.echo(f'{{\n  "command": "{self.command}",\n  "units": "{self.units}",\n'
+                       '  "files": [', nl=False)
+        return job
+
+    def runner(self, job: Any, in_workers: bool) -> Any:
+        """What runs on each file: ``job``, writing its Parquet part itself in a worker."""
+        if self.sink is not None and in_workers:  # parts written by workers
             from ..batch import WritingParquet
 
-            run = WritingParquet(job, sink, keep_tables=bool(csvs))
-        for res in iter_results(files, run, workers=n_workers, scheduler=client, skip=skip):
-            batch.add(res, keep=False)
-            bar.update(res)
-            if res.skipped:
-                continue
-            if not res.ok:
-                bar.echo(f"jointride: {res.path}: {res.error_type}: {res.error}", err=True)
-                continue
-            out = res.value
-            for line in out.notes:
-                bar.echo(line, err=True)
-            for msg in out.output_errors:
-                out_fail(plot_dir or "plot", msg, res.path)
-            if plot_dir is not None and out.files:
-                stem = _stem(res.path, used)
-                for suffix, data in out.files.items():
-                    png = Path(plot_dir) / f"{stem}_{suffix}.png"
-                    try:
-                        atomic_write_bytes(png, data)
-                    except (OSError, InputError) as exc:
-                        out_fail(str(png), exc, res.path)
-                        break
-            if pdf_to is not None and "pdf" in out.reports:
-                target = pdf_file(pdf_to, _stem(res.path, pdf_used))
-                try:
-                    atomic_write_bytes(target, out.reports["pdf"])
-                except (OSError, InputError) as exc:
-                    out_fail(target, exc, res.path)
-            if book is not None:
-                book.add(res.path, out.record, out.files)
-            for dataset in [d for d in csvs if d in out.tables]:
-                try:
-                    csvs[dataset].write(out.tables[dataset])
-                except OSError as exc:
-                    out_fail(targets[dataset], exc)
-                    csvs.pop(dataset).abort()
-            if sink is not None and out.parquet:  # written by the worker, or failed there
-                out_fail(parquet_dir or "", out.parquet, res.path)
-            elif sink is not None and out.parquet is None:
-                try:
-                    sink.write(res.path, out.tables)
-                except (OSError, InputError) as exc:
-                    out_fail(parquet_dir or "", exc, res.path)
-                    sink = None
-            if as_json and out.record is not None:
-                text = json.dumps(json_ready(out.record), indent=2, allow_nan=False)
-                sep = "," if n_records else ""
-                click.echo(sep + "\n" + "\n".join("    " + ln for ln in text.splitlines()),
-                           nl=False)
-                n_records += 1
-            elif not as_json:
-                for line in out.text or ([out.compact] if out.compact else []):
-                    bar.echo(line)
-        bar.close()
-        for dataset in list(csvs):
-            csv_now = csvs.pop(dataset)
+            return WritingParquet(job, self.sink, keep_tables=bool(self.csvs))
+        return job
+
+    def add(self, res: Any) -> None:
+        """Write the outputs of one file's result (a failure is said on stderr)."""
+        self.batch.add(res, keep=False)
+        self.bar.update(res)
+        if res.skipped:
+            return
+        if not res.ok:
+            self.bar.echo(f"jointride: {res.path}: {res.error_type}: {res.error}", err=True)
+            return
+        out = res.value
+        for line in out.notes:
+            self.bar.echo(line, err=True)
+        for msg in out.output_errors:
+            self.fail(self.plot_dir or "plot", msg, res.path)
+        self._plots(res.path, out)
+        self._pdf(res.path, out)
+        if self.book is not None:
+            self.book.add(res.path, out.record, out.files)
+        self._tables(res.path, out)
+        self._print(out)
+
+    def _plots(self, path: str, out: Any) -> None:
+        from ..batch import atomic_write_bytes
+
+        if self.plot_dir is None or not out.files:
+            return
+        stem = _stem(path, self.used)
+        for suffix, data in out.files.items():
+            png = Path(self.plot_dir) / f"{stem}_{suffix}.png"
+            try:
+                atomic_write_bytes(png, data)
+            except (OSError, InputError) as exc:
+                self.fail(str(png), exc, path)
+                break
+
+    def _pdf(self, path: str, out: Any) -> None:
+        from ..batch import atomic_write_bytes
+        from .reports import pdf_file
+
+        if self.pdf_to is None or "pdf" not in out.reports:
+            return
+        target = pdf_file(self.pdf_to, _stem(path, self.pdf_used))
+        try:
+            atomic_write_bytes(target, out.reports["pdf"])
+        except (OSError, InputError) as exc:
+            self.fail(target, exc, path)
+
+    def _tables(self, path: str, out: Any) -> None:
+        for dataset in [d for d in self.csvs if d in out.tables]:
+            try:
+                self.csvs[dataset].write(out.tables[dataset])
+            except OSError as exc:
+                self.fail(self.targets[dataset], exc)
+                self.csvs.pop(dataset).abort()
+        if self.sink is not None and out.parquet:  # written by the worker, or failed there
+            self.fail(self.parquet_dir or "", out.parquet, path)
+        elif self.sink is not None and out.parquet is None:
+            try:
+                self.sink.write(path, out.tables)
+            except (OSError, InputError) as exc:
+                self.fail(self.parquet_dir or "", exc, path)
+                self.sink = None
+
+    def _print(self, out: Any) -> None:
+        import json
+
+        from ..batch import json_ready
+
+        if self.as_json and out.record is not None:
+            text = json.dumps(json_ready(out.record), indent=2, allow_nan=False)
+            sep = "," if self.n_records else ""
+            click.echo(sep + "\n" + "\n".join("    " + ln for ln in text.splitlines()),
+                       nl=False)
+            self.n_records += 1
+        elif not self.as_json:
+            for line in out.text or ([out.compact] if out.compact else []):
+                self.bar.echo(line)
+
+    def close(self) -> None:
+        """Commit the CSV files and the workbook, and end the JSON document."""
+        import json
+
+        from ..batch import json_ready
+
+        self.bar.close()
+        for dataset in list(self.csvs):
+            csv_now = self.csvs.pop(dataset)
             if csv_now.rows == 0:
                 csv_now.abort()
-                if dataset == datasets[0]:
-                    why = "no rows" if batch.n_processed else "no file was processed"
-                    click.echo(f"jointride: no CSV written to {csv_out}: {why}", err=True)
+                if dataset == self.datasets[0]:
+                    why = "no rows" if self.batch.n_processed else "no file was processed"
+                    click.echo(f"jointride: no CSV written to {self.csv_out}: {why}", err=True)
             else:
                 try:
                     csv_now.commit()
                 except OSError as exc:
-                    out_fail(targets[dataset], exc)
-        if book is not None and xlsx is not None:
+                    self.fail(self.targets[dataset], exc)
+        if self.book is not None and self.xlsx is not None:
             try:
-                book.write(xlsx, batch.to_dict())
+                self.book.write(self.xlsx, self.batch.to_dict())
             except (OSError, InputError) as exc:
-                out_fail(xlsx, exc)
-        if as_json:
-            tail = json.dumps(json_ready(batch.to_dict()), indent=2).replace("\n", "\n  ")
-            click.echo(("\n  ]" if n_records else "]") + f',\n  "batch": {tail}\n}}')
-    finally:
-        bar.close()
-        for csv_left in csvs.values():
+                self.fail(self.xlsx, exc)
+        if self.as_json:
+            tail = json.dumps(json_ready(self.batch.to_dict()), indent=2).replace("\n", "\n  ")
+            click.echo(("\n  ]" if self.n_records else "]") + f',\n  "batch": {tail}\n}}')
+
+    def abort(self) -> None:
+        """Drop the CSV files not committed (an interrupted or failed run)."""
+        self.bar.close()
+        for csv_left in self.csvs.values():
             csv_left.abort()
-        if client is not None:
-            client.close()
-    if batch.n_files > 1 or batch.failures or batch.output_failures or batch.n_skipped:
-        click.echo(f"jointride: {batch.summary()}", err=True)
-    if batch.exit_code:
-        raise SystemExit(batch.exit_code)
+
+    def finish(self) -> None:
+        """The summary line on stderr, and the batch's exit status."""
+        batch = self.batch
+        if batch.n_files > 1 or batch.failures or batch.output_failures or batch.n_skipped:
+            click.echo(f"jointride: {batch.summary()}", err=True)
+        if batch.exit_code:
+            raise SystemExit(batch.exit_code)
 
 
 def _run_job(
