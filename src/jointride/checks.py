@@ -93,6 +93,33 @@ def check_positive(value: Any, field: str, unit: str = "m") -> float:
     return v
 
 
+def check_non_negative(value: Any, field: str, unit: str = "m") -> float:
+    """A finite real number >= 0 as float (see :func:`real_number`). [unit]
+
+    Parameters
+    ----------
+    value : int or float
+    field : str
+        Name used in error messages.
+    unit : str
+        Unit for the message.
+
+    Returns
+    -------
+    float
+        The value, >= 0. [unit]
+
+    Examples
+    --------
+    >>> check_non_negative(0, "exclusion")
+    0.0
+    """
+    v = real_number(value, field, unit)
+    if v < 0:
+        raise InputError(f"{field}={value!r}: expected a number >= 0 {unit}".rstrip())
+    return v
+
+
 def check_spacing(spacing: Any, field: str = "spacing") -> float:
     """A sample interval: a finite real number > 0 m, as float. [m]
 

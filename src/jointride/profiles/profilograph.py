@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
-from ..units import FT, UNITS, units_map
+from ..units import FT, UNITS, finite_or_none, units_map
 
 IN = UNITS["length"]["in"]  # [m]
 
@@ -133,8 +133,7 @@ class ProfilographResult:
         """
         out = self.summary()
         out["position_m"] = self.position.tolist()
-        out["trace_mm"] = [None if not np.isfinite(v) else float(v * 1000.0)
-                           for v in self.trace]
+        out["trace_mm"] = [finite_or_none(v * 1000.0) for v in self.trace]
         return out
 
     def to_frame(self) -> Any:

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import check_spacing
+from ..checks import check_positive, check_spacing
 from ..errors import InputError
 from ..standards.e1926 import base_samples
 from ..units import IN_PER_MI_PER_M_PER_KM, UNITS, finite_or_none
@@ -284,12 +284,7 @@ def section_faulting(
 
     if not elevations:
         raise InputError("elevations: expected at least one wheel-path channel")
-    try:
-        sec_len = float(section_length)
-    except (TypeError, ValueError):
-        raise InputError(f"section_length={section_length!r}: expected a length > 0 m") from None
-    if not math.isfinite(sec_len) or sec_len <= 0:
-        raise InputError(f"section_length={section_length!r}: expected a length > 0 m")
+    sec_len = check_positive(section_length, "section_length")
     dx = check_spacing(spacing)
     shortest = base_samples(dx) * dx + dx  # the 250 mm slope base plus one interval
     if sec_len < shortest * (1 - 1e-9):

@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import as_elevation, check_spacing, real_number
+from ..checks import as_elevation, check_non_negative, check_spacing, real_number
 from ..errors import InputError
 from ..model.vehicle import QuarterCar
 from ..standards import e1926
@@ -824,12 +824,7 @@ def localized_roughness(cont: ContinuousIRI, threshold: float) -> RoughSpots:
     >>> len(localized_roughness(cont, 1.0).start)
     0
     """
-    try:
-        thr = float(threshold)
-    except (TypeError, ValueError):
-        raise InputError(f"threshold={threshold!r}: expected an IRI in m/km") from None
-    if not math.isfinite(thr) or thr < 0:
-        raise InputError(f"threshold={threshold!r}: expected an IRI >= 0 m/km")
+    thr = check_non_negative(threshold, "threshold", "m/km")
     with np.errstate(invalid="ignore"):
         above = np.nan_to_num(cont.iri, nan=-np.inf) > thr
     edges = np.diff(np.concatenate(([0], above.astype(np.int8), [0])))

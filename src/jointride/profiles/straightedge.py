@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
-from ..units import units_map
+from ..units import finite_or_none, units_map
 
 #: Slopes closer than this are ties (rounding on a flat stretch). [m per sample]
 _TIE = 1e-13
@@ -127,8 +127,7 @@ class StraightedgeResult:
         """
         out = self.summary()
         out["position_m"] = self.position.tolist()
-        out["deviation_mm"] = [None if not np.isfinite(v) else float(v * 1000.0)
-                               for v in self.deviation]
+        out["deviation_mm"] = [finite_or_none(v * 1000.0) for v in self.deviation]
         return out
 
     def to_frame(self) -> Any:

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import check_non_negative, check_positive, real_number
 from ..errors import InputError
 from ..standards.e1926 import check_spacing
 
@@ -33,16 +34,6 @@ from ..standards.e1926 import check_spacing
 EVENT_KINDS = ("pothole", "patch", "crack", "spike")
 #: Default event rates used by the validation (events per km).
 DEFAULT_EVENT_RATES = {"pothole": 2.0, "patch": 3.0, "crack": 10.0, "spike": 5.0}
-
-
-def _positive(value: Any, field_name: str, unit: str = "m") -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{field_name}={value!r}: expected a number > 0 {unit}") from None
-    if not np.isfinite(v) or v <= 0:
-        raise InputError(f"{field_name}={value!r}: expected a number > 0 {unit}")
-    return v
 
 
 @dataclass
@@ -183,8 +174,8 @@ def heavy_tailed_roughness(
     from ..standards.e1926 import iri as _iri
 
     dx = check_spacing(spacing)
-    iri_target = _positive(target_iri, "target_iri", "m/km")
-    nu = _positive(df, "df", "")
+    iri_target = check_positive(target_iri, "target_iri", "m/km")
+    nu = check_positive(df, "df", "")
     if n_samples < 4:
         raise InputError(f"n_samples={n_samples!r}: expected at least 4")
     rng = np.random.default_rng(rng)
@@ -326,7 +317,7 @@ def synthetic_unjointed_profile(
     from ..standards.e1926 import iri as _iri
 
     dx = check_spacing(spacing)
-    total = _positive(length, "length")
+    total = check_positive(length, "length")
     rng = np.random.default_rng(rng)
     n = int(np.floor(total / dx)) + 1
     r = heavy_tailed_roughness(n, dx, target_iri=target_iri, df=df, rng=rng)
@@ -337,31 +328,9 @@ def synthetic_unjointed_profile(
     return SyntheticProfile(z, dx, rough_iri, events)
 
 
-def _nonneg(value: Any, field_name: str, unit: str = "m") -> float:
-    """A finite number >= 0, or an InputError naming ``field_name``."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{field_name}={value!r}: expected a number >= 0 {unit}") from None
-    if not np.isfinite(v) or v < 0:
-        raise InputError(f"{field_name}={value!r}: expected a number >= 0 {unit}")
-    return v
-
-
-def _finite(value: Any, field_name: str, unit: str = "m") -> float:
-    """A finite number, or an InputError naming ``field_name``."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{field_name}={value!r}: expected a finite number {unit}") from None
-    if not np.isfinite(v):
-        raise InputError(f"{field_name}={value!r}: expected a finite number {unit}")
-    return v
-
-
 def _fraction(value: Any, field_name: str) -> float:
     """A probability in [0, 1], or an InputError naming ``field_name``."""
-    v = _nonneg(value, field_name, "[-]")
+    v = check_non_negative(value, field_name, "[-]")
     if v > 1:
         raise InputError(f"{field_name}={value!r}: expected a fraction in [0, 1]")
     return v
@@ -641,8 +610,8 @@ def synthetic_jointed_profile(
     SyntheticJoints
     """
     dx = check_spacing(spacing)
-    total = _positive(length, "length")
-    slab = _positive(slab_length, "slab_length")
+    total = check_positive(length, "length")
+    slab = check_positive(slab_length, "slab_length")
     if not 0 <= slab_jitter < 1:
         raise InputError(f"slab_jitter={slab_jitter!r}: expected a fraction in [0, 1)")
     if sampling not in ("point", "average"):
@@ -825,7 +794,7 @@ def _layout_sections(
         except (TypeError, ValueError):
             raise InputError(f"sections[{k}]={item!r}: expected (section_length_m, "
                              "pattern)") from None
-        sec_len = _positive(length, f"sections[{k}] length")
+        sec_len = check_positive(length, f"sections[{k}] length")
         out.append((start, start + sec_len, _pattern(pat, f"sections[{k}] pattern")))
         start += sec_len
     if start < total * (1 - 1e-9):
@@ -1000,32 +969,32 @@ def synthetic_layout_profile(
     0.3
     """
     dx = check_spacing(spacing)
-    total = _positive(length, "length")
+    total = check_positive(length, "length")
     secs = _layout_sections(total, pattern, sections)
-    jit = _nonneg(jitter, "jitter")
+    jit = check_non_negative(jitter, "jitter")
     shortest = min(min(p) for _, _, p in secs)
     if 2 * jit >= shortest:
         raise InputError(f"jitter={jitter!r}: expected less than half the shortest slab "
                          f"({shortest / 2:.6g} m)")
-    sk = _finite(skew, "skew", "[-]")
-    track = _positive(track_width, "track_width")
+    sk = real_number(skew, "skew", "[-]")
+    track = check_positive(track_width, "track_width")
     offset = sk * track
-    amp = _nonneg(curl, "curl")
-    mean = _finite(fault_mean, "fault_mean")
-    sd = _nonneg(fault_sd, "fault_sd")
+    amp = check_non_negative(curl, "curl")
+    mean = real_number(fault_mean, "fault_mean")
+    sd = check_non_negative(fault_sd, "fault_sd")
     neg = _fraction(negative_fraction, "negative_fraction")
-    psd = _nonneg(path_fault_sd, "path_fault_sd")
+    psd = check_non_negative(path_fault_sd, "path_fault_sd")
     crate = _fraction(crack_rate, "crack_rate")
     cf = _range(crack_fault, "crack_fault")
     wr = _range(joint_width, "joint_width")
     dr = _range(dip_depth, "dip_depth")
     cdr = dr if crack_dip_depth is None else _range(crack_dip_depth, "crack_dip_depth")
-    tw = _nonneg(transition_width, "transition_width")
-    iri_target = _nonneg(target_iri, "target_iri", "m/km")
+    tw = check_non_negative(transition_width, "transition_width")
+    iri_target = check_non_negative(target_iri, "target_iri", "m/km")
     if roughness not in ("iso8608", "student_t"):
         raise InputError(f"roughness={roughness!r}: expected 'iso8608' or 'student_t'")
-    nu = _positive(df, "df", "[-]")
-    sigma = _nonneg(noise, "noise")
+    nu = check_positive(df, "df", "[-]")
+    sigma = check_non_negative(noise, "noise")
     n = int(np.floor(total / dx)) + 1
     if n < 4:
         raise InputError(f"length={length!r}: expected at least 4 samples of {dx:g} m")

@@ -46,12 +46,7 @@ def _as_elevation(elevation: ArrayLike, field_name: str = "elevation") -> NDArra
 
 
 def _windows(spacing: float, exclusion: Any, window: Any) -> tuple[float, float]:
-    try:
-        e = float(exclusion)
-    except (TypeError, ValueError):
-        raise InputError(f"exclusion={exclusion!r}: expected a distance >= 0 m") from None
-    if not np.isfinite(e) or e < 0:
-        raise InputError(f"exclusion={exclusion!r}: expected a distance >= 0 m")
+    e = checks.check_non_negative(exclusion, "exclusion")
     w = checks.check_positive(window, "window")
     if w <= e:
         raise InputError(
