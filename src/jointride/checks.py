@@ -152,6 +152,37 @@ def check_spacing(spacing: Any, field: str = "spacing") -> float:
 # ---------------------------------------------------------------------------
 
 
+def one_channel(elevation: Any, spacing: Any) -> tuple[Any, float]:
+    """One channel of a profile as a float array, and its sample interval.
+
+    NaN dropouts are kept (the caller decides what they mean).
+
+    Parameters
+    ----------
+    elevation : array_like, shape (n,)
+        Elevations. [m]
+    spacing : float
+        Sample interval. [m]
+
+    Returns
+    -------
+    elevation : ndarray of float, shape (n,)
+        The elevations. [m]
+    spacing : float
+        The sample interval (:func:`check_spacing`). [m]
+
+    Examples
+    --------
+    >>> y, dx = one_channel([0.0, 0.001, 0.0], 0.25)
+    >>> y.shape, dx
+    ((3,), 0.25)
+    """
+    y = np.asarray(elevation, dtype=float)
+    if y.ndim != 1:
+        raise InputError(f"elevation: expected a 1-D channel, got shape {y.shape}")
+    return y, check_spacing(spacing)
+
+
 def as_elevation(elevation: Any, field: str = "elevation", allow_column: bool = False,
                  allow_2d: bool = False) -> NDArray:
     """One profile channel as a 1-D float array of finite values or NaN. [m]
@@ -660,6 +691,7 @@ __all__ = [
     "RANGES",
     "Range",
     "as_elevation",
+    "check_non_negative",
     "check_positive",
     "check_range",
     "SPACING_LEVELS",
@@ -668,5 +700,6 @@ __all__ = [
     "csv_cell",
     "csv_frame",
     "csv_json",
+    "one_channel",
     "real_number",
 ]

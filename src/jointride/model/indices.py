@@ -131,11 +131,7 @@ def psi(sigma_j: ArrayLike, sigma_j0: float | None = None, beta: float = BETA) -
     The paper writes ``log``; Fechner's law as used by Liu & Herman (1999) is
     in decimal logarithms, which is what this uses.
     """
-    s0 = SIGMA_J0 if sigma_j0 is None else float(sigma_j0)
-    if not np.isfinite(s0) or s0 <= 0:
-        raise InputError(f"sigma_j0={sigma_j0!r}: expected a jerk > 0 m/s^3")
-    if not np.isfinite(beta) or beta <= 0:
-        raise InputError(f"beta={beta!r}: expected a slope > 0 (the paper's is 2.80)")
+    s0 = _eq10_constants(sigma_j0, beta)
     s = np.asarray(sigma_j, dtype=float)
     if np.any(s < 0) or np.any(~np.isfinite(s)):
         raise InputError(f"sigma_j={sigma_j!r}: expected finite values >= 0 m/s^3")
@@ -143,6 +139,17 @@ def psi(sigma_j: ArrayLike, sigma_j0: float | None = None, beta: float = BETA) -
         value = 5.0 - beta * np.log10(s / s0)
     out = np.clip(value, 0.0, 5.0)
     return out if out.ndim else float(out)  # type: ignore[return-value]
+
+
+def _eq10_constants(sigma_j0: float | None, beta: float) -> float:
+    """The threshold jerk sigma_J0 of Eq. 10 (default :data:`SIGMA_J0`) [m/s^3], with
+    ``sigma_j0`` and ``beta`` checked > 0."""
+    s0 = SIGMA_J0 if sigma_j0 is None else float(sigma_j0)
+    if not np.isfinite(s0) or s0 <= 0:
+        raise InputError(f"sigma_j0={sigma_j0!r}: expected a jerk > 0 m/s^3")
+    if not np.isfinite(beta) or beta <= 0:
+        raise InputError(f"beta={beta!r}: expected a slope > 0 (the paper's is 2.80)")
+    return s0
 
 
 def sigma_j_from_psi(psi_value: float, sigma_j0: float | None = None, beta: float = BETA) -> float:
@@ -170,11 +177,7 @@ def sigma_j_from_psi(psi_value: float, sigma_j0: float | None = None, beta: floa
     >>> round(sigma_j_from_psi(5.0), 3), round(float(psi(sigma_j_from_psi(2.9))), 12)
     (3.791, 2.9)
     """
-    s0 = SIGMA_J0 if sigma_j0 is None else float(sigma_j0)
-    if not np.isfinite(s0) or s0 <= 0:
-        raise InputError(f"sigma_j0={sigma_j0!r}: expected a jerk > 0 m/s^3")
-    if not np.isfinite(beta) or beta <= 0:
-        raise InputError(f"beta={beta!r}: expected a slope > 0 (the paper's is 2.80)")
+    s0 = _eq10_constants(sigma_j0, beta)
     p = float(psi_value)
     if not 0 < p <= 5:
         raise InputError(f"psi={psi_value!r}: expected 0 < PSI <= 5")

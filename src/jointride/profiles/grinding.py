@@ -648,10 +648,7 @@ def grind(
         Zones, depths, removed area, IRI before and after, and whether the target is
         met on the ground profile recomputed from scratch.
     """
-    y = as_elevation(elevation)
-    if y.ndim != 1:
-        raise InputError(f"elevation: expected a 1-D profile, got shape {y.shape}")
-    y, dx = e1926.check_profile(y, spacing)
+    y, dx = _one_profile(elevation, spacing)
     if (target_iri is None) == (threshold is None):
         raise InputError("target_iri, threshold: give exactly one (a segment IRI target or a "
                          "continuous-IRI threshold) [m/km]")
@@ -975,10 +972,7 @@ def grind_faults(
     from .jerk import jerk_psi
     from .survey import explain_faults
 
-    y = as_elevation(elevation)
-    if y.ndim != 1:
-        raise InputError(f"elevation: expected a 1-D profile, got shape {y.shape}")
-    y, dx = e1926.check_profile(y, spacing)
+    y, dx = _one_profile(elevation, spacing)
     cl = DEFAULT_CONTACT_LENGTH if contact_length is None else check_positive(
         contact_length, "contact_length")
     sv = fault_survey(y, dx, **survey_options) if survey is None else survey
@@ -999,6 +993,15 @@ def grind_faults(
         psi_before=ex.psi_measured, psi_after=after.psi, psi_eq18=ex.psi_smoothed,
         psi_direct=ex.psi_smoothed_direct, note=ex.note, channel=channel,
     )
+
+
+
+def _one_profile(elevation: ArrayLike, spacing: float) -> tuple[NDArray, float]:
+    """One channel's elevations [m] (1-D, long enough for E1926) and its spacing [m]."""
+    y = as_elevation(elevation)
+    if y.ndim != 1:
+        raise InputError(f"elevation: expected a 1-D profile, got shape {y.shape}")
+    return e1926.check_profile(y, spacing)
 
 
 __all__ = [

@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import one_channel
 from ..errors import InputError
 from ..units import FT, UNITS, finite_or_none, units_map
 
@@ -189,12 +190,7 @@ def profilograph_trace(
     >>> float(t[0])  # -6.25 for the curve x^2; its chords between samples give -6.5
     -6.5
     """
-    y = np.asarray(elevation, dtype=float)
-    if y.ndim != 1:
-        raise InputError(f"elevation: expected a 1-D channel, got shape {y.shape}")
-    dx = float(spacing)
-    if not (np.isfinite(dx) and dx > 0):
-        raise InputError(f"spacing={spacing!r}: expected a sample interval > 0 m")
+    y, dx = one_channel(elevation, spacing)
     offs = np.asarray(support_offsets, dtype=float)
     if offs.ndim != 1 or len(offs) < 2 or not np.isfinite(offs).all():
         raise InputError(f"support_offsets={support_offsets!r}: expected at least two "

@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import one_channel
 from ..errors import InputError
 from ..units import finite_or_none, units_map
 
@@ -245,12 +246,7 @@ def rolling_straightedge(
     >>> s["n_positions"], s["max_deviation_mm"], s["max_deviation_position_m"]
     (11, 5.0, 1.5)
     """
-    y = np.asarray(elevation, dtype=float)
-    if y.ndim != 1:
-        raise InputError(f"elevation: expected a 1-D channel, got shape {y.shape}")
-    dx = float(spacing)
-    if not (np.isfinite(dx) and dx > 0):
-        raise InputError(f"spacing={spacing!r}: expected a sample interval > 0 m")
+    y, dx = one_channel(elevation, spacing)
     if not (np.isfinite(length) and length > 0):
         raise InputError(f"length={length!r}: expected a straightedge length > 0 m")
     half = int(round(length / (2.0 * dx)))
