@@ -1,4 +1,4 @@
-"""Batch processing: one bad file is recorded and the others continue; atomic outputs."""
+"""Batch processing (jointride.batch.run, .backends): one bad file is recorded, the others go on."""
 
 from __future__ import annotations
 
@@ -69,44 +69,6 @@ def test_any_exception_is_caught_at_the_file_boundary(tmp_path) -> None:
 def test_a_narrower_catch_lets_bugs_propagate(tmp_path) -> None:
     with pytest.raises(ZeroDivisionError):
         batch.process_files([tmp_path / "x"], broken, catch=(FormatError,))
-
-
-def test_atomic_write_replaces_and_leaves_no_temp(tmp_path) -> None:
-    target = tmp_path / "out.json"
-    target.write_text("old", encoding="utf-8")
-    batch.write_json(
-        target, {"iri_m_per_km": float("nan"), "x": np.float64(1.5), "a": np.arange(2)}
-    )
-    assert json.loads(target.read_text(encoding="utf-8")) == {
-        "iri_m_per_km": None,
-        "x": 1.5,
-        "a": [0, 1],
-    }
-    assert sorted(os.listdir(tmp_path)) == ["out.json"]
-
-
-def test_atomic_write_failure_keeps_old_file(tmp_path, monkeypatch) -> None:
-    target = tmp_path / "out.csv"
-    target.write_text("old", encoding="utf-8")
-
-    def fail(src, dst):
-        raise OSError("disk full")
-
-    monkeypatch.setattr(os, "replace", fail)
-    with pytest.raises(OSError, match="disk full"):
-        batch.write_frame_csv(target, pd.DataFrame({"a_m": [1.0]}))
-    assert target.read_text(encoding="utf-8") == "old"
-    assert sorted(os.listdir(tmp_path)) == ["out.csv"]
-
-
-def test_csv_writer(tmp_path) -> None:
-    target = tmp_path / "seg.csv"
-    batch.write_frame_csv(target, pd.DataFrame({"start_m": [0.0, 100.0], "iri_m_per_km": [1, 2]}))
-    back = pd.read_csv(target)
-    assert list(back.columns) == ["start_m", "iri_m_per_km"] and len(back) == 2
-
-
-# --------------------------------------------------------------------------- the driver
 
 
 def flaky(path: str) -> float:
@@ -187,88 +149,6 @@ def test_skip_marks_files_skipped(many) -> None:
     res = batch.process_files(many[:4], flaky, skip=lambda p: p.endswith("f01.txt"))
     assert [r.skipped for r in res.results] == [False, True, False, False]
     assert res.n_skipped == 1 and "1 skipped" in res.summary()
-
-
-def test_exit_code_output_failure_wins() -> None:
-    res = batch.BatchResult()
-    res.add(batch.FileResult("a", False, error="bad", error_type="FormatError"))
-    assert res.exit_code == batch.EXIT_INPUT
-    res.add_output_failure("out.csv", OSError(28, "No space left on device", "out.csv"))
-    assert res.exit_code == batch.EXIT_OUTPUT
-    assert res.to_dict()["output_failures"][0]["error"] == "No space left on device: out.csv"
-
-
-# --------------------------------------------------------------------------- outputs
-
-
-def test_csv_stream_commits_atomically_and_cleans_leftovers(tmp_path) -> None:
-    target = tmp_path / "seg.csv"
-    target.write_text("old", encoding="utf-8")
-    (tmp_path / ".seg.csv.k1ll3d_x.tmp").write_text("half", encoding="utf-8")  # an old kill
-    stream = batch.CsvStream(target)
-    stream.write(pd.DataFrame({"source": ["a"], "iri_m_per_km": [1.0]}))
-    stream.write(pd.DataFrame({"iri_m_per_km": [2.0], "source": ["b"]}))
-    assert target.read_text(encoding="utf-8") == "old"  # nothing visible before commit
-    stream.commit()
-    back = pd.read_csv(target)
-    assert back.to_dict("list") == {"source": ["a", "b"], "iri_m_per_km": [1.0, 2.0]}
-    assert sorted(os.listdir(tmp_path)) == ["seg.csv"]
-    stream = batch.CsvStream(target)
-    stream.write(pd.DataFrame({"a": [1]}))
-    stream.abort()
-    assert len(pd.read_csv(target)) == 2 and sorted(os.listdir(tmp_path)) == ["seg.csv"]
-
-
-def test_parquet_sink_parts_manifest_and_resume(tmp_path) -> None:
-    pytest.importorskip("pyarrow")
-    src = tmp_path / "in"
-    src.mkdir()
-    files = []
-    for i in range(3):
-        p = src / f"r{i}.erd"
-        p.write_text(str(i), encoding="utf-8")
-        files.append(str(p))
-    out = tmp_path / "pq"
-    sink = batch.ParquetSink(out, ["segments"])
-    assert not sink.done(files[0])
-    for i, f in enumerate(files):
-        sink.write(f, {"segments": pd.DataFrame({"iri_m_per_km": [float(i), i + 0.5]})})
-    back = pd.read_parquet(out / "segments")
-    assert sorted(back["source"].unique()) == files and len(back) == 6
-    assert all(sink.done(f) for f in files)
-    # A changed file is not complete any more; a part left half-written by a kill is hidden
-    # (dot name) and removed when the sink is opened again.
-    os.utime(files[1], ns=(1, 1))
-    leftover = out / "segments" / ".part-r1-0000.parquet.abcdef12.tmp"
-    leftover.write_bytes(b"PAR1")
-    sink = batch.ParquetSink(out, ["segments"])
-    assert [sink.done(f) for f in files] == [True, False, True]
-    assert not leftover.exists()
-    # Other options, or other datasets in the same folder, are not complete.
-    assert not batch.ParquetSink(out, ["segments"], options="segment_length=50").done(files[0])
-    assert not batch.ParquetSink(out, ["joints"]).done(files[0])
-
-
-def test_parquet_part_is_never_visible_half_written(tmp_path, monkeypatch) -> None:
-    pytest.importorskip("pyarrow")
-    f = tmp_path / "a.erd"
-    f.write_text("x", encoding="utf-8")
-    sink = batch.ParquetSink(tmp_path / "pq", ["segments"])
-
-    def fail(src, dst):
-        raise OSError(28, "No space left on device")
-
-    monkeypatch.setattr(os, "replace", fail)
-    import jointride.atomic
-
-    monkeypatch.setattr(jointride.atomic.os, "replace", fail)
-    with pytest.raises(OSError, match="No space"):
-        sink.write(str(f), {"segments": pd.DataFrame({"x_m": [1.0]})})
-    assert os.listdir(tmp_path / "pq" / "segments") == []
-    assert not sink.done(str(f))
-
-
-# --------------------------------------------------------------------------- Dask
 
 
 class KillOnce:
@@ -390,22 +270,6 @@ def test_workers_do_not_oversubscribe_blas(many) -> None:
     res = batch.process_files(many[:4], blas_threads, workers=2, chunksize=1)
     assert all(r.ok for r in res.results), res.failures
     assert {tuple(r.value) for r in res.results} == {(1,)}
-
-
-def test_progress_bar_counts_files_and_samples(capsys) -> None:
-    class Value:
-        n_samples = 1000
-
-    with batch.Progress(2, enabled=True) as bar:
-        for name in ("a", "b"):
-            bar.update(batch.run_one(lambda p: Value(), name))
-            bar.echo(f"done {name}")
-    out = capsys.readouterr()
-    assert "done a\n" in out.out and "done b\n" in out.out
-    assert "2/2" in out.err and "samples/s" in out.err
-    with batch.Progress(2) as bar:  # stderr is not a terminal under pytest: no bar
-        bar.update(batch.run_one(lambda p: Value(), "a"))
-    assert capsys.readouterr().err == ""
 
 
 def test_cli_on_a_dask_cluster_reports_a_bad_file_like_a_local_run(erd_files, cluster) -> None:
