@@ -47,7 +47,7 @@ from .blocks import _LONE_CR, ELEVATION_DIGITS, finite_number, line_limit, read_
 from .blocks import write_rows as _pandas_rows
 from .header import iri_fields
 from .limits import check_spacing, check_start
-from .safety import data_end, open_regular, read_header_line
+from .safety import data_end, header_lines, open_regular, read_header_line
 from .units import canonical_unit, length_factor
 
 #: Keywords whose values are one 8-character field per channel.
@@ -189,11 +189,7 @@ def read_erd(
         line_no = 2
         offset = bom + len(first) + len(second)
         found_end = False
-        while True:
-            raw = read_header_line(handle, src, line_no + 1)
-            if not raw:
-                break
-            line_no += 1
+        for line_no, raw in header_lines(handle, src, 3):  # after the two fixed lines
             offset += len(raw)
             text = raw.decode("latin-1").rstrip("\r\n")
             keyword = text[:8].strip()

@@ -10,6 +10,7 @@ from __future__ import annotations
 import io
 import os
 import stat
+from collections.abc import Iterator
 
 from ..errors import FormatError, InputError
 
@@ -116,6 +117,36 @@ def _kind(mode: int) -> str:
         if test(mode):
             return name
     return "special file"
+
+
+def header_lines(handle: io.BufferedReader, path: object,
+                 first_line: int) -> Iterator[tuple[int, bytes]]:
+    """The header lines from the handle's position on, each with its 1-based number.
+
+    Each line is read by :func:`read_header_line` (at most :data:`HEADER_LINE_LIMIT`
+    bytes); the caller stops where its header ends.
+
+    Parameters
+    ----------
+    handle : binary file
+        The open file, at the start of line ``first_line``.
+    path : path-like
+        File name, for the error message.
+    first_line : int
+        1-based number of the first line read.
+
+    Yields
+    ------
+    tuple of (int, bytes)
+        The line's number and the line, with its line end.
+    """
+    line_no = first_line
+    while True:
+        raw = read_header_line(handle, path, line_no)
+        if not raw:
+            return
+        yield line_no, raw
+        line_no += 1
 
 
 def read_header_line(handle: io.BufferedReader, path: object, line_no: int) -> bytes:

@@ -43,7 +43,7 @@ from .columns import (
 from .decimal import decimal_comma
 from .limits import check_spacing, check_start
 from .resample import _resample
-from .safety import open_regular, read_header_line
+from .safety import header_lines, open_regular
 from .sidecar import _jsonable, _read_sidecar, _written_fields, sidecar_path
 from .units import canonical_unit, length_factor
 
@@ -291,13 +291,8 @@ def _read_head(src: str, handle: Any, bom: int, metadata: dict[str, Any],
     ``written`` (``# jointride: {...}``); stop at the first data line."""
     encoding = "utf-8" if bom else "latin-1"
     written_line: int | None = None
-    line_no = 0
     offset = bom
-    while True:
-        raw = read_header_line(handle, src, line_no + 1)
-        if not raw:
-            break
-        line_no += 1
+    for line_no, raw in header_lines(handle, src, 1):
         text = raw.decode(encoding, errors="replace").rstrip("\r\n")
         if text.lstrip().startswith("#"):
             body = text.lstrip()[1:].strip()
