@@ -92,6 +92,7 @@ def find_joints(
     cracks: bool = True,
     crack_threshold: float | None = None,
     jointed: bool | None = None,
+    _depth: int = 0,
 ) -> JointDetection:
     """Decide whether a profile is a jointed pavement, and find its joints.
 
@@ -161,53 +162,16 @@ def find_joints(
         candidates both wheel paths show, :func:`~jointride.profiles.faults.survey_wheel_paths`;
         the grid filter and the layout still apply, unlike ``assume_jointed``); default: decided
         here.
+    _depth : int
+        Internal: the depth of the profile's segmentation into layouts (a stretch of
+        another layout is looked at again on its own, at most
+        :data:`MAX_LAYOUT_DEPTH` deep).
 
     Returns
     -------
     JointDetection
     """
-    return _find_joints(
-        elevation,
-        spacing,
-        slab_length=slab_length,
-        threshold=threshold,
-        assist_threshold=assist_threshold,
-        exclusion=exclusion,
-        window=window,
-        min_spacing=min_spacing,
-        slab_tolerance=slab_tolerance,
-        use_periodicity=use_periodicity,
-        assume_jointed=assume_jointed,
-        estimator=estimator,
-        pattern=pattern,
-        cracks=cracks,
-        crack_threshold=crack_threshold,
-        jointed=jointed,
-        depth=0,
-    )
-
-
-def _find_joints(
-    elevation: ArrayLike,
-    spacing: float,
-    *,
-    slab_length: float | None = None,
-    threshold: float = DEFAULT_THRESHOLD,
-    assist_threshold: float = DEFAULT_ASSIST_THRESHOLD,
-    exclusion: float = DEFAULT_EXCLUSION,
-    window: float = DEFAULT_WINDOW,
-    min_spacing: float = DEFAULT_MIN_SPACING,
-    slab_tolerance: float = DEFAULT_SLAB_TOLERANCE,
-    use_periodicity: bool = True,
-    assume_jointed: bool = False,
-    estimator: str = DEFAULT_ESTIMATOR,
-    pattern: Any = None,
-    cracks: bool = True,
-    crack_threshold: float | None = None,
-    jointed: bool | None = None,
-    depth: int = 0,
-) -> JointDetection:
-    """:func:`find_joints` at a depth of the segmentation of the profile into layouts."""
+    depth = _depth
     jointed_given = bool(jointed)  # the verdict from elsewhere; `jointed` is decided below
     y = _as_elevation(elevation)
     dx = check_spacing(spacing)
@@ -852,7 +816,7 @@ def _segment(
             continue
         inside = (pos >= ia * dx) & (pos <= ib * dx)
         try:
-            sub = _find_joints(y[ia : ib + 1], dx, depth=depth + 1, **options)
+            sub = find_joints(y[ia : ib + 1], dx, _depth=depth + 1, **options)
         except InputError:
             continue
         sub_lay = sub.evidence.layout or {}
