@@ -93,6 +93,33 @@ def check_positive(value: Any, field: str, unit: str = "m") -> float:
     return v
 
 
+def check_non_negative(value: Any, field: str, unit: str = "m") -> float:
+    """A finite real number >= 0 as float (see :func:`real_number`). [unit]
+
+    Parameters
+    ----------
+    value : int or float
+    field : str
+        Name used in error messages.
+    unit : str
+        Unit for the message.
+
+    Returns
+    -------
+    float
+        The value, >= 0. [unit]
+
+    Examples
+    --------
+    >>> check_non_negative(0, "exclusion")
+    0.0
+    """
+    v = real_number(value, field, unit)
+    if v < 0:
+        raise InputError(f"{field}={value!r}: expected a number >= 0 {unit}".rstrip())
+    return v
+
+
 def check_spacing(spacing: Any, field: str = "spacing") -> float:
     """A sample interval: a finite real number > 0 m, as float. [m]
 
@@ -123,6 +150,37 @@ def check_spacing(spacing: Any, field: str = "spacing") -> float:
 # ---------------------------------------------------------------------------
 # arrays
 # ---------------------------------------------------------------------------
+
+
+def one_channel(elevation: Any, spacing: Any) -> tuple[Any, float]:
+    """One channel of a profile as a float array, and its sample interval.
+
+    NaN dropouts are kept (the caller decides what they mean).
+
+    Parameters
+    ----------
+    elevation : array_like, shape (n,)
+        Elevations. [m]
+    spacing : float
+        Sample interval. [m]
+
+    Returns
+    -------
+    elevation : ndarray of float, shape (n,)
+        The elevations. [m]
+    spacing : float
+        The sample interval (:func:`check_spacing`). [m]
+
+    Examples
+    --------
+    >>> y, dx = one_channel([0.0, 0.001, 0.0], 0.25)
+    >>> y.shape, dx
+    ((3,), 0.25)
+    """
+    y = np.asarray(elevation, dtype=float)
+    if y.ndim != 1:
+        raise InputError(f"elevation: expected a 1-D channel, got shape {y.shape}")
+    return y, check_spacing(spacing)
 
 
 def as_elevation(elevation: Any, field: str = "elevation", allow_column: bool = False,
@@ -633,6 +691,7 @@ __all__ = [
     "RANGES",
     "Range",
     "as_elevation",
+    "check_non_negative",
     "check_positive",
     "check_range",
     "SPACING_LEVELS",
@@ -641,5 +700,6 @@ __all__ = [
     "csv_cell",
     "csv_frame",
     "csv_json",
+    "one_channel",
     "real_number",
 ]

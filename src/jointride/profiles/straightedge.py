@@ -41,8 +41,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import one_channel
 from ..errors import InputError
-from ..units import units_map
+from ..units import finite_or_none, units_map
 
 #: Slopes closer than this are ties (rounding on a flat stretch). [m per sample]
 _TIE = 1e-13
@@ -127,8 +128,7 @@ class StraightedgeResult:
         """
         out = self.summary()
         out["position_m"] = self.position.tolist()
-        out["deviation_mm"] = [None if not np.isfinite(v) else float(v * 1000.0)
-                               for v in self.deviation]
+        out["deviation_mm"] = [finite_or_none(v * 1000.0) for v in self.deviation]
         return out
 
     def to_frame(self) -> Any:
@@ -246,12 +246,7 @@ def rolling_straightedge(
     >>> s["n_positions"], s["max_deviation_mm"], s["max_deviation_position_m"]
     (11, 5.0, 1.5)
     """
-    y = np.asarray(elevation, dtype=float)
-    if y.ndim != 1:
-        raise InputError(f"elevation: expected a 1-D channel, got shape {y.shape}")
-    dx = float(spacing)
-    if not (np.isfinite(dx) and dx > 0):
-        raise InputError(f"spacing={spacing!r}: expected a sample interval > 0 m")
+    y, dx = one_channel(elevation, spacing)
     if not (np.isfinite(length) and length > 0):
         raise InputError(f"length={length!r}: expected a straightedge length > 0 m")
     half = int(round(length / (2.0 * dx)))
