@@ -1,16 +1,20 @@
-"""One-file PDF reports (matplotlib ``PdfPages``): summary, plots, warnings; long profiles paged.
+"""One-file PDF reports (matplotlib ``PdfPages``): results first, plots, long profiles paged.
 
-:func:`iri_pdf` (``jointride iri --pdf``): a summary table (length, IRI per
-channel, MRI, HRI, PSI, localized roughness), an overview page (profile,
-fixed-interval IRI, continuous IRI with the localized-roughness spots), then,
-for a profile longer than one page length (:data:`PAGE_LENGTH`: 1 mi with
-``--units us``, 1.6 km in SI), one page per mile (per 1.6 km) with the same
-three panels, and the warnings and notes.  :func:`faults_pdf` (``jointride
-faults --pdf``): summary (joints, slab length, fault statistics, the joint
-model's reading), overview and per-mile pages of the profile with its joints
-and the fault at each joint, the section table (``--section-length``) and the
-warnings.  :func:`compare_pdf` and :func:`sweep_pdf` report ``compare`` and
-``sweep``.
+Every report opens with a text page (:func:`pack` lays out its :class:`Block` items):
+the section's title and survey date from the file's header, the file, its length
+and extent, and the key results with their 23 CFR 490.313 ratings
+(:func:`jointride.export.collect.key_results`, the workbook's ``results`` sheet);
+then the summary table, the section table (``faults --section-length``) and the
+warnings and notes, packed onto as few pages as they need -- a short last text
+page goes below the first plot page instead of standing alone.  Every page is
+numbered "page k of n" at its foot.  :func:`iri_pdf` (``jointride iri --pdf``)
+then draws an overview page (profile, fixed-interval IRI, continuous IRI with
+the localized-roughness spots) and, for a profile longer than one page length
+(:data:`PAGE_LENGTH`: 1 mi with ``--units us``, 1.6 km in SI), one page per mile
+(per 1.6 km) with the same three panels.  :func:`faults_pdf` (``jointride faults
+--pdf``): the overview and per-mile pages of the profile with its joints and the
+fault at each joint.  :func:`compare_pdf` and :func:`sweep_pdf` report
+``compare`` and ``sweep``.
 
 Lines are drawn from a min/max envelope of at most :data:`ENVELOPE_BUCKETS`
 buckets per panel (:func:`envelope`): every peak stays visible and a 10-mile
@@ -681,8 +685,9 @@ def iri_pdf(profile: Any, report: Any, *, units: str = "si",
     Returns
     -------
     bytes
-        The PDF file: summary, overview, one page per mile (1.6 km) when longer,
-        warnings and notes. [-]
+        The PDF file: the first page (title, survey date, file, lengths, key results
+        and ratings), summary, warnings and notes; overview; one page per mile
+        (1.6 km) when longer. [-]
     """
     from .collect import key_results, survey_header
 
@@ -854,8 +859,9 @@ def faults_pdf(profile: Any, record: Mapping[str, Any], *, units: str = "si",
     Returns
     -------
     bytes
-        The PDF: summary, overview (profile with joints, fault per joint), one page
-        per mile (1.6 km) when longer, sections, warnings. [-]
+        The PDF: the first page (title, survey date, file, lengths, key results and
+        ratings), summary, sections, warnings; overview (profile with joints, fault per
+        joint); one page per mile (1.6 km) when longer. [-]
     """
     from ..plotting.measured import plot_profile
     from ..plotting.reports import plot_faults
@@ -940,8 +946,10 @@ def compare_pdf(results: Sequence[Any], *, units: str = "si") -> bytes:
     Returns
     -------
     bytes
-        The PDF: per channel a table page (IRI of each run, distance scale, ratings,
-        pass/fail) and a page with the rating against lag and the aligned signals. [-]
+        The PDF: the key results (IRI, rating and distance scale error of each run,
+        repeatability and accuracy with pass/fail) and per channel the pairs' ratings
+        and lags, packed; per channel a page with the rating against lag and the
+        aligned signals. [-]
     """
     from ..plotting.runs import plot_correlation, plot_filtered
     from .xlsx import compare_tables
@@ -1012,7 +1020,7 @@ def sweep_pdf(figure: Any, rows: Sequence[Mapping[str, Any]], *, units: str = "s
     Returns
     -------
     bytes
-        The PDF: the figure page, then the table (its main columns). [-]
+        The PDF: the table (its main columns), then the figure. [-]
     """
     from ..export.xlsx import _strip_unit, column_header
 
