@@ -34,6 +34,13 @@ def cli_error(capsys, *args):
     return err.strip()[len("jointride: error: "):]
 
 
+def without_ids(doc):
+    """The document without the server's ``upload_id`` of each file (f1, f2, ... in order)."""
+    ids = [f.pop("upload_id") for f in doc["files"]]
+    assert ids == [f"f{i + 1}" for i in range(len(ids))]
+    return doc
+
+
 def as_args(query):
     out = []
     for k, v in query.items():
@@ -177,8 +184,8 @@ def test_upload_gives_the_cli_documents(client, capsys, tmp_path):
                    "--json", "--workers", "1", "-q")
     faults = cli_json(capsys, "faults", EXAMPLE, "--section-length", "0.1mi", "--units", "us",
                       "--json", "--workers", "1", "-q")
-    assert body["iri"] == _rename(iri, EXAMPLE, "example_jcp.erd")
-    assert body["faults"] == _rename(faults, EXAMPLE, "example_jcp.erd")
+    assert without_ids(body["iri"]) == _rename(iri, EXAMPLE, "example_jcp.erd")
+    assert without_ids(body["faults"]) == _rename(faults, EXAMPLE, "example_jcp.erd")
     assert body["errors"] == []
     # the CSV tables of --csv, one row per joint (the survey's joints)
     n_joints = sum(c["n_joints"] for c in faults["files"][0]["channels"].values())
@@ -367,5 +374,5 @@ def test_text_upload_with_file_options(client, capsys, tmp_path):
     iri = cli_json(capsys, "iri", str(path), "--spacing", "25mm", "--elevation-unit", "mm",
                    "--delimiter", "semicolon", "--segment-length", "50m", "--no-psi",
                    "--json", "--workers", "1", "-q")
-    assert got.json()["iri"] == _rename(iri, str(path), "run.csv")
+    assert without_ids(got.json()["iri"]) == _rename(iri, str(path), "run.csv")
     os.remove(path)

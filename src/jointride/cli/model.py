@@ -65,22 +65,11 @@ def joint_command(as_json: bool, system: str, base_road: str | None, no_time_dom
     record = joint_record_of({"base_road": base_road, "no_time_domain": no_time_domain, **kw})
     emit(record.to_dict(), as_json, system)
     if xlsx:
-        from ..export.joint_workbook import write_joint_workbook
-        from ..model.records import base_road_of, joint_geometry, joint_inputs_of
+        from ..export.joint_workbook import joint_workbook_args, write_joint_workbook
 
-        geo, vk = joint_inputs_of(dict(kw))
-        _, tire = joint_geometry(kw["slab_length"], kw["joint_width"], kw["fault"],
-                                 kw["pattern"], contact_length=kw.get("contact_length"),
-                                 tire_pressure=kw.get("tire_pressure"),
-                                 wheel_load=kw.get("wheel_load"),
-                                 tire_width=kw.get("tire_width"),
-                                 tire_radius=kw.get("tire_radius"))
-        tire_d = None if tire is None else {"tire_pressure": tire.tire_pressure,
-                                            "wheel_load": tire.wheel_load,
-                                            "tire_width": tire.tire_width}
-        base = None if base_road is None else base_road_of(base_road, "--base-road")
+        geo, wk = joint_workbook_args({"base_road": base_road, **kw})
         exit_on_output_errors(_write_reports(xlsx, lambda path: write_joint_workbook(
-            path, geo, base=base, tire=tire_d, **vk), None, None))
+            path, geo, **wk), None, None))
 
 
 def _output_path(suffix: str) -> Any:

@@ -770,6 +770,61 @@ def _write_sweep(ws: Any) -> None:
     _landscape(ws, "A1:I52", tall=1)  # the table and both charts on one page
 
 
+def joint_workbook_args(params: dict[str, Any]) -> tuple[JointGeometry, dict[str, Any]]:
+    """The geometry and the :func:`joint_workbook` keywords of the ``jointride joint`` options.
+
+    What ``jointride joint --xlsx`` and the web calculator's workbook download
+    (``GET /api/joint/workbook``) both write: the case's geometry, its vehicles, speeds
+    and Eq. 10 constants (:func:`jointride.model.records.joint_inputs_of`), the tire
+    inputs when the contact length comes from the tire (the sheet then computes
+    ``wc = W / (p b)`` itself) and the base road.
+
+    Parameters
+    ----------
+    params : dict
+        The options of ``jointride joint`` by parameter name, SI values (``slab_length``
+        [m], ``fault`` [m], ``speed`` [m/s], ``tire_pressure`` [Pa], ...), ``base_road``
+        as given (ISO 8608 class or IRI with units, or None); output options removed.
+
+    Returns
+    -------
+    geometry : JointGeometry
+        The case [m].
+    kwargs : dict
+        ``vehicle``, ``speed`` [m/s], ``iri_vehicle``, ``iri_speed`` [m/s],
+        ``sigma_j0`` [m/s^3], ``beta``, ``base`` (BaseRoad or None) and ``tire``
+        (``tire_pressure`` [Pa], ``wheel_load`` [N], ``tire_width`` [m], or None).
+
+    Raises
+    ------
+    InputError
+        A geometry, vehicle or base road the model refuses.
+
+    Examples
+    --------
+    >>> geo, kw = joint_workbook_args({"fault": 0.003, "contact_length": 0.15,
+    ...                                "pattern": "alternating", "base_road": None})
+    >>> geo.fault, geo.contact_length, kw["tire"], kw["base"]
+    (0.003, 0.15, None, None)
+    """
+    from ..model.records import base_road_of, joint_geometry, joint_inputs_of
+
+    p = {k: v for k, v in params.items() if k not in ("base_road", "no_time_domain")}
+    geo, vk = joint_inputs_of(dict(p))
+    _, tire = joint_geometry(p.get("slab_length", 4.5), p.get("joint_width", 0.010),
+                             p.get("fault", 0.0), p.get("pattern", "staircase"),
+                             contact_length=p.get("contact_length"),
+                             tire_pressure=p.get("tire_pressure"),
+                             wheel_load=p.get("wheel_load"), tire_width=p.get("tire_width"),
+                             tire_radius=p.get("tire_radius"))
+    tire_d = None if tire is None else {"tire_pressure": tire.tire_pressure,
+                                        "wheel_load": tire.wheel_load,
+                                        "tire_width": tire.tire_width}
+    spec = params.get("base_road")
+    base = None if spec is None else base_road_of(spec, "--base-road")
+    return geo, {**vk, "base": base, "tire": tire_d}
+
+
 def write_joint_workbook(path: str | os.PathLike[str], geometry: JointGeometry,
                          **kwargs: Any) -> None:
     """Write :func:`joint_workbook` to ``path`` atomically (``jointride joint --xlsx``).

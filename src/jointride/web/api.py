@@ -262,6 +262,56 @@ def joint_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     return record.document(p["system"])
 
 
+#: Media type of the joint calculator's workbook (``GET /api/joint/workbook``).
+XLSX_MEDIA = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
+
+
+def joint_workbook_bytes(items: list[tuple[str, str]]) -> bytes:
+    """The live workbook of ``jointride joint ... --xlsx FILE`` for the query items.
+
+    The options are parsed and checked as ``jointride joint`` does (its click types and
+    ranges, then the case's own record, :func:`jointride.model.records.joint_record_of`,
+    without the time-domain run), and the workbook is the CLI's:
+    :func:`jointride.export.joint_workbook.joint_workbook_args` and
+    :func:`jointride.export.joint_workbook.joint_workbook` (inputs in cells, every
+    result a formula: Eqs. 3-4, 9, 10, 12, base road, fault sweep).
+
+    Parameters
+    ----------
+    items : list of (str, str)
+        Options of ``jointride joint`` by name with units (``[("fault", "3mm")]``);
+        ``no_time_domain`` and ``units`` are accepted and change nothing in the book.
+
+    Returns
+    -------
+    bytes
+        The ``.xlsx`` file.
+
+    Raises
+    ------
+    OptionError
+        422 with the command line's one-line message for a bad value.
+
+    Examples
+    --------
+    >>> joint_workbook_bytes([("fault", "3mm")])[:2]
+    b'PK'
+    """
+    import io
+
+    from ..cli.model import joint_command  # the option schema (click types and ranges)
+    from ..export.joint_workbook import joint_workbook, joint_workbook_args
+    from ..model.records import joint_record_of
+
+    p = _without(parse_options(joint_command, option_args(joint_command, items)),
+                 "as_json", "system", "xlsx")
+    _run(joint_record_of, {**p, "no_time_domain": True})  # the CLI's checks of the case
+    geo, kwargs = _run(joint_workbook_args, p)
+    buffer = io.BytesIO()
+    _run(joint_workbook, geo, **kwargs).save(buffer)
+    return buffer.getvalue()
+
+
 def max_fault_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     """The ``jointride max-fault --json`` document of the query items.
 
@@ -432,11 +482,41 @@ class Upload:
         The server's own name for it inside the request's temporary directory.
     size : int
         Bytes received. [bytes]
+    id : str
+        The server's id of this upload in its request (``f1``, ``f2``, ... in upload
+        order): the documents of ``POST /api/profiles`` carry it as ``upload_id``, so
+        that a page matches records, plots and failures to files by it, never by name
+        (two files may share a name: ``run1/profile.erd``, ``run2/profile.erd``).
+        ``""``: :func:`upload_id` of its position.
     """
 
     name: str
     stored: str
     size: int = 0
+    id: str = ""
+
+
+def upload_id(upload: Upload, index: int) -> str:
+    """The id of an upload in its request: its own, else ``f<index + 1>``.
+
+    Parameters
+    ----------
+    upload : Upload
+        The file.
+    index : int
+        Its position in the upload (0-based).
+
+    Returns
+    -------
+    str
+        ``upload.id`` when set, else ``"f1"`` for the first file, ``"f2"`` ...
+
+    Examples
+    --------
+    >>> upload_id(Upload("a.erd", "upload-0.erd"), 0), upload_id(Upload("b", "s", id="x"), 5)
+    ('f1', 'x')
+    """
+    return upload.id or f"f{index + 1}"
 
 
 @dataclass
@@ -554,7 +634,7 @@ async def receive_upload(request: Any, directory: str, limit: int) -> UploadForm
         shown = display_name(filename.decode("utf-8", "replace"), index)
         suffix = os.path.splitext(shown)[1].lower()
         stored = f"upload-{index}{suffix if suffix in _SUFFIXES else ''}"
-        up = Upload(shown, stored)
+        up = Upload(shown, stored, id=f"f{index + 1}")
         form.uploads.append(up)
         state["upload"] = up
         state["file"] = open(os.path.join(directory, stored), "xb")  # noqa: SIM115
@@ -736,10 +816,13 @@ def profile_documents(directory: str, form: UploadForm,
     Returns
     -------
     body : dict
-        ``iri`` and ``faults`` (the CLI's documents, file names as uploaded),
+        ``iri`` and ``faults`` (the CLI's documents, file names as uploaded; each file
+        record with the ``upload_id`` of its upload, :func:`upload_id`),
         ``csv`` (the tables of ``--csv``: ``segments``, ``joints``, ``sections``),
-        ``plots`` (per file: decimated profile and continuous IRI) and
-        ``errors`` (one CLI line per failed file).
+        ``plots`` (per file: ``upload_id``, decimated profile and continuous IRI),
+        ``uploads`` (per uploaded file, in order: ``upload_id``, ``name``,
+        ``size_bytes`` [bytes], ``ok`` and its ``errors``) and ``errors`` (one CLI
+        line per failed file).
     error : str
         The first failure line, ``""`` when every file was processed.
     """
@@ -758,20 +841,24 @@ def profile_documents(directory: str, form: UploadForm,
         if progress is not None:
             progress(done, total, stage, name)
 
+    uploads: list[dict[str, Any]] = []
     for i, up in enumerate(form.uploads):
-        failed = False
+        uid = upload_id(up, i)
+        failures: list[str] = []
         for command, job in jobs.items():
             say(i, command, up.name)
             res = run_one(job, up.stored)
             batches[command].add(res, keep=False)
             if res.ok and res.value.record is not None:
-                records[command].append(res.value.record)
+                records[command].append({"upload_id": uid, **res.value.record})
                 for name, frame in res.value.tables.items():
                     tables.setdefault(name, []).append(frame)
             elif not res.ok:
-                failed = True
-                body["errors"].append(f"{res.path}: {res.error_type}: {res.error}")
-        if failed:
+                failures.append(f"{res.path}: {res.error_type}: {res.error}")
+        body["errors"] += failures
+        uploads.append({"upload_id": uid, "name": up.name, "size_bytes": up.size,
+                        "ok": not failures, "errors": list(dict.fromkeys(failures))})
+        if failures:
             continue
         say(i, "plots", up.name)
         try:
@@ -780,7 +867,8 @@ def profile_documents(directory: str, form: UploadForm,
                                   iri.channels, iri.continuous_window, iri.fill, iri.units)
         except Exception as exc:  # the documents stand without their plots
             series = {"note": f"no plot series: {exc}"}
-        body["plots"].append({"source": up.stored, **series})
+        body["plots"].append({"upload_id": uid, "source": up.stored, **series})
+    body["uploads"] = uploads
     for command, job in jobs.items():
         body[command] = {"command": command, "units": job.units, "files": records[command],
                          "batch": batches[command].to_dict()}
@@ -808,7 +896,9 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
     (:mod:`jointride.cli.reports`): the workbook gathers every file's ``--json`` record
     and, for up to :data:`jointride.export.collect.XLSX_PLOT_FILES` files, its plots; the
     PDF is one report per profile (several files: a zip of ``<name>.pdf``, named as
-    ``--pdf DIR`` names them).  Records and reports carry the names as uploaded.
+    ``--pdf DIR`` names them).  Records and reports carry the names as uploaded.  A file
+    that cannot be processed is left out and named in ``failed``; the report holds the
+    others (as the command line, which reports the files it could read).
 
     Parameters
     ----------
@@ -828,12 +918,15 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
     filename : str
         The name to download it as (``jointride-iri.xlsx``, ``<name>.pdf``,
         ``jointride-faults-pdf.zip``).
+    failed : list of str
+        The files left out of the report, one CLI line each (file, line, problem);
+        the workbook's summary lists them too, as the command line's does.
 
     Raises
     ------
     OptionError
-        A bad option, ``report`` or ``kind``, or a file that could not be processed
-        (the CLI's line: file, line, problem).
+        A bad option, ``report`` or ``kind``, or no file that could be processed
+        (the first file's line: file, line, problem).
     """
     import zipfile
 
@@ -860,12 +953,13 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
     batch = BatchResult()
     pdfs: list[tuple[str, bytes]] = []
     used: set[str] = set()
+    failed: list[str] = []
     for up in form.uploads:
         res = run_one(job, up.stored)
         batch.add(res, keep=False)
-        if not res.ok:
-            raise OptionError(_rename(f"{res.path}: {res.error_type}: {res.error}", names),
-                              "files")
+        if not res.ok:  # left out of the report, named in ``failed``
+            failed.append(_rename(f"{res.path}: {res.error_type}: {res.error}", names))
+            continue
         out = res.value
         if out.output_errors:
             raise OptionError(f"{up.name}: {'; '.join(out.output_errors)}", "files")
@@ -873,21 +967,57 @@ def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, st
             book.add(up.name, out.record, out.files)
         else:
             pdfs.append((f"{_stem(up.name, used)}.pdf", out.reports["pdf"]))
+    if len(failed) == len(form.uploads):  # nothing to report: the first file's line
+        raise OptionError(failed[0], "files")
     media, suffix = REPORT_KINDS[kind]
     if kind == "xlsx":
         path = os.path.join(directory, "report.xlsx")
-        _run(book.write, path, _rename(batch.to_dict(), names))
-        return path, media, f"jointride-{cmd}.xlsx"
+        _run(book.write, path, _rename(batch.to_dict(), names))  # its failures listed
+        return path, media, f"jointride-{cmd}.xlsx", failed
     if len(pdfs) == 1:
         path = os.path.join(directory, "report.pdf")
         with open(path, "xb") as fh:
             fh.write(pdfs[0][1])
-        return path, media, pdfs[0][0]
+        return path, media, pdfs[0][0], failed
     path = os.path.join(directory, "reports.zip")
     with zipfile.ZipFile(path, "x", compression=zipfile.ZIP_DEFLATED) as zf:
         for name, data in pdfs:
             zf.writestr(name, data)
-    return path, "application/zip", f"jointride-{cmd}-pdf.zip"
+    return path, "application/zip", f"jointride-{cmd}-pdf.zip", failed
+
+
+#: Response header of ``POST /api/reports/{kind}`` naming the files left out of the report.
+FAILED_HEADER = "X-Jointride-Failed"
+#: Characters of one failure line kept in :data:`FAILED_HEADER`.
+FAILED_LINE_CHARS = 300
+
+
+def failed_header(failed: list[str]) -> dict[str, str]:
+    """The response header naming the files a report left out, with their one-line errors.
+
+    Parameters
+    ----------
+    failed : list of str
+        One CLI line per failed file (``bad.csv: FormatError: bad.csv, line 3: ...``).
+
+    Returns
+    -------
+    dict
+        ``{FAILED_HEADER: <JSON list of the lines>}`` (ASCII, each line cut at
+        :data:`FAILED_LINE_CHARS` characters), empty when no file failed.
+
+    Examples
+    --------
+    >>> failed_header(["b\u00e4d.csv: FormatError: line 3"])
+    {'X-Jointride-Failed': '["b\\u00e4d.csv: FormatError: line 3"]'}
+    >>> failed_header([])
+    {}
+    """
+    import json
+
+    if not failed:
+        return {}
+    return {FAILED_HEADER: json.dumps([f[:FAILED_LINE_CHARS] for f in failed])}
 
 
 # --------------------------------------------------------------------------- the app
@@ -1153,7 +1283,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     """
     from anyio import CapacityLimiter, to_thread
     from fastapi import FastAPI, Request
-    from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
+    from fastapi.responses import FileResponse, JSONResponse, RedirectResponse, Response
     from fastapi.staticfiles import StaticFiles
 
     from ..cli.model import joint_command, max_fault_command, sweep_command
@@ -1168,7 +1298,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
                 else (os.cpu_count() or 1))
     # sweeps (up to about a second each, jointride.budget) queue on their own slots, so the
     # quick cases keep their own
-    slots = {"model": cores, "profiles": max(1, cores - 1), "sweep": max(1, cores - 1)}
+    # and so do the calculator's workbooks (seconds each: openpyxl writes ~2 MB of formulas)
+    slots = {"model": cores, "profiles": max(1, cores - 1), "sweep": max(1, cores - 1),
+             "workbook": max(1, cores - 1)}
     limiters: dict[tuple[str, int], Any] = {}
 
     async def run_in_threadpool(func: Any, *args: Any, kind: str = "model") -> Any:
@@ -1213,6 +1345,19 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         """The document of `jointride joint --json`: IRI three ways (Eq. 12, exact, E1926),
         sigma_J (Eq. 9), PSI (Eq. 10) and, with `base_road`, the IRI increase and PSI loss."""
         return await run_in_threadpool(joint_document, items(request))
+
+    @app.get("/api/joint/workbook", openapi_extra=joint_params(("no_time_domain",)),
+             response_class=Response, tags=["joint model"],
+             responses={200: {"content": {XLSX_MEDIA: {}}, "description": "The workbook of "
+                              "`jointride joint ... --xlsx FILE` (`jointride-joint.xlsx`)."},
+                         422: error_doc})
+    async def api_joint_workbook(request: Request) -> Any:
+        """The live workbook of `jointride joint ... --xlsx FILE` for the same options: the
+        inputs in cells, every result a formula of them (Eqs. 3-4, 9, 10, 12, the base
+        road, the fault sweep)."""
+        data = await run_in_threadpool(joint_workbook_bytes, items(request), kind="workbook")
+        return Response(data, media_type=XLSX_MEDIA, headers={
+            "Content-Disposition": 'attachment; filename="jointride-joint.xlsx"'})
 
     @app.get("/api/max-fault", openapi_extra={"parameters": _openapi_parameters(
         max_fault_command)}, responses={422: error_doc}, tags=["joint model"])
@@ -1296,7 +1441,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         """The report of `jointride iri|faults FILES --xlsx FILE` (`kind=xlsx`) or `--pdf`
         (`kind=pdf`) for the uploaded files and options (form field `report`: `iri` or
         `faults`), written in the request's private directory and streamed back; the
-        directory is removed once sent."""
+        directory is removed once sent. Files that cannot be processed are left out and
+        named, with their one-line errors, in the `X-Jointride-Failed` header (a JSON
+        list); 422 when no file can be."""
         from starlette.background import BackgroundTask
 
         if kind not in REPORT_KINDS:
@@ -1305,12 +1452,12 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         tmp = _private_dir()
         try:
             form = await receive_upload(request, tmp, max_upload_bytes)
-            path, media, name = await run_in_threadpool(profile_report, tmp, form, kind,
-                                                        kind="profiles")
+            path, media, name, failed = await run_in_threadpool(profile_report, tmp, form,
+                                                                kind, kind="profiles")
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
-        return FileResponse(path, media_type=media, filename=name,
+        return FileResponse(path, media_type=media, filename=name, headers=failed_header(failed),
                             background=BackgroundTask(shutil.rmtree, tmp, ignore_errors=True))
 
     jobs = JobStore()
@@ -1413,6 +1560,7 @@ def _profile_params(command: str) -> list[dict]:
 
 __all__ = ["DEFAULT_MAX_UPLOAD", "JOB_TTL_S", "MAX_JOBS", "REPORT_KINDS", "STAGES", "Job",
            "JobStore", "OptionError", "profile_report", "Upload", "UploadForm", "create_app",
-           "display_name", "field_of", "joint_document", "joint_response", "joint_shape",
+           "FAILED_HEADER", "XLSX_MEDIA", "display_name", "failed_header", "field_of",
+           "joint_document", "joint_response", "joint_shape", "joint_workbook_bytes",
            "max_fault_document", "option_args", "parse_options", "profile_documents",
-           "receive_upload", "sweep_document_of"]
+           "receive_upload", "sweep_document_of", "upload_id"]
