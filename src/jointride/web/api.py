@@ -888,7 +888,8 @@ REPORT_KINDS = {"xlsx": ("application/vnd.openxmlformats-officedocument.spreadsh
                 "pdf": ("application/pdf", ".pdf")}
 
 
-def profile_report(directory: str, form: UploadForm, kind: str) -> tuple[str, str, str]:
+def profile_report(directory: str, form: UploadForm, kind: str
+                   ) -> tuple[str, str, str, list[str]]:
     """Write the workbook or the PDF(s) of ``jointride iri|faults --xlsx|--pdf`` for an upload.
 
     The command is the form field ``report`` (``iri``, the default, or ``faults``); the
