@@ -70,31 +70,68 @@ def wait_updated(page):
         "document.getElementById('status').textContent.startsWith('Up to date')")
 
 
+#: The README's example case ("Examples"), the page's starting case, on its base road.
+README_CASE = ["--slab-length", "4.5m", "--joint-width", "10mm", "--fault", "3mm",
+               "--pattern", "alternating", "--contact-length", "150mm", "--speed", "80km/h",
+               "--vehicle", "golden-car"]
+JOINT_KEYS = ("iri_gaussian_m_per_km", "iri_exact_m_per_km", "iri_e1926_m_per_km",
+              "sigma_j_m_per_s3", "psi", "iri_increase_m_per_km", "psi_reduction")
+
+
+def assert_cards(page, doc):
+    for key in JOINT_KEYS:
+        name = key.replace("_m_per_km", "").replace("_m_per_s3", "")
+        assert card(page, name) == shown(doc[key]), key
+
+
+def test_joint_page_opens_on_the_readme_case(page, live_server, capsys):
+    """Item 2: the page starts on the README's case, not at fault 0 (everything 0, PSI 5)."""
+    base, _ = live_server
+    page.goto(base + "/joint")
+    wait_updated(page)
+    for name, value in (("slab_length", "4.5m"), ("joint_width", "10mm"), ("fault", "3mm"),
+                        ("pattern", "alternating"), ("contact_length", "150mm"),
+                        ("speed", "80km/h"), ("vehicle", "golden-car")):
+        assert page.input_value(f'[name="{name}"]') == value, name
+    assert page.is_checked('[name="tire_mode_ui"][value="contact"]')
+    assert page.locator('[name="tire_pressure"]').is_disabled()
+    doc = cli_json(capsys, "joint", *README_CASE, "--base-road", "1.0m/km", "--json")
+    assert_cards(page, doc)
+    assert 0 < doc["psi"] < 5 and doc["iri_exact_m_per_km"] > 0  # a case with something to see
+    IMG.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(IMG / "joint-calculator.png"), full_page=True)
+
+
 def test_joint_page_follows_the_inputs(page, live_server, capsys):
     base, _ = live_server
     page.goto(base + "/joint")
     wait_updated(page)
-    page.fill('[name="fault"]', "3mm")
-    page.wait_for_function("new URL(location).searchParams.get('fault') === '3mm'")
+    page.fill('[name="fault"]', "4mm")
+    page.wait_for_function("new URL(location).searchParams.get('fault') === '4mm'")
     wait_updated(page)
-    doc = cli_json(capsys, "joint", "--fault", "3mm", "--base-road", "1.0m/km", "--json")
-    for key in ("iri_gaussian_m_per_km", "iri_exact_m_per_km", "iri_e1926_m_per_km",
-                "sigma_j_m_per_s3", "psi", "iri_increase_m_per_km", "psi_reduction"):
-        name = key.replace("_m_per_km", "").replace("_m_per_s3", "")
-        assert card(page, name) == shown(doc[key]), key
-    mf = cli_json(capsys, "max-fault", "--target", "psi_reduction", "--limit", "0.5", "--json")
+    case = [a if a != "3mm" else "4mm" for a in README_CASE]
+    doc = cli_json(capsys, "joint", *case, "--base-road", "1.0m/km", "--json")
+    assert_cards(page, doc)
+    mf = cli_json(capsys, "max-fault", *[a for a in README_CASE if a not in ("--fault", "3mm")],
+                  "--target", "psi_reduction", "--limit", "0.5", "--base-road", "1.0m/km",
+                  "--json")
     assert card(page, "max_fault") == shown(mf["max_fault_mm"])
     assert page.locator('.card[data-key="band"] .value').inner_text() in ("good", "fair", "poor")
     for plot in ("plot-sweep", "plot-shape", "plot-response"):
         assert page.locator(f"#{plot} .main-svg").count() > 0, plot  # plotly drew it
-    IMG.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(IMG / "joint-calculator.png"), full_page=True)
     # the link reproduces the state
     url = page.locator("#link").get_attribute("href")
     page.goto(base + url)
     wait_updated(page)
-    assert page.input_value('[name="fault"]') == "3mm"
+    assert page.input_value('[name="fault"]') == "4mm"
+    assert page.is_checked('[name="tire_mode_ui"][value="contact"]')
     assert card(page, "psi") == shown(doc["psi"])
+    # a link without contact_length takes it from the tire, as the command line does
+    page.goto(base + "/joint?fault=3mm&pattern=staircase")
+    wait_updated(page)
+    assert page.is_checked('[name="tire_mode_ui"][value="tire"]')
+    tire = cli_json(capsys, "joint", "--fault", "3mm", "--base-road", "1.0m/km", "--json")
+    assert card(page, "psi") == shown(tire["psi"])
     # a US-unit case from the URL alone
     page.goto(base + "/joint?fault=0.1in&units=us&pattern=alternating")
     wait_updated(page)
@@ -110,7 +147,7 @@ def axis_title(page, plot, axis="xaxis"):
 
 def test_joint_page_custom_vehicle_and_us_plots(page, live_server, capsys):
     base, _ = live_server
-    page.goto(base + "/joint?fault=3mm")
+    page.goto(base + "/joint?fault=3mm&pattern=staircase")  # the tire's contact length
     wait_updated(page)
     assert page.locator('[name="k1"]').is_disabled()  # presets: no parameters
     page.select_option('[name="vehicle"]', "custom")  # fills in the Golden Car

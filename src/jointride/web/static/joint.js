@@ -13,9 +13,23 @@
   const MAXFAULT = [...GEOMETRY, ...VEHICLE, "base_road", "target", "limit", "units"];
   const SWEEP = [...GEOMETRY, ...VEHICLE, "base_road", "units"];
   const SHAPE = [...GEOMETRY, "fault", ...VEHICLE];
+  // GET /api/joint/workbook: the options of jointride joint that the workbook holds
+  const WORKBOOK = [...GEOMETRY, "fault", ...VEHICLE, "iri_vehicle", "iri_speed", "sigma_j0", "beta", "base_road"];
   // 23 CFR 490.313(b)(1): IRI Good below 95 in/mi, Poor above 170 in/mi (jointride.profiles.sections).
   const IRI_GOOD_BELOW_IN_PER_MI = 95, IRI_POOR_ABOVE_IN_PER_MI = 170, IN_PER_MI_PER_M_PER_KM = 63.36;
   let seq = 0, timer = null, last = null;
+  // The results are those of the inputs shown only in the state "current"; "updating" (a
+  // recompute pending or running) and "invalid" (an input refused) grey them out, say so
+  // above them and disable the JSON/CSV downloads (they would save the previous case).
+  const NOTE = { current: "", updating: "updating: the greyed results are for the previous inputs",
+    invalid: "not computed: the greyed results are for the previous inputs" };
+
+  function setState(state, text) {
+    for (const id of ["results", "plots"]) document.getElementById(id).dataset.state = state;
+    document.getElementById("stale-note").textContent = NOTE[state];
+    document.getElementById("status").textContent = text;
+    for (const id of ["dl-json", "dl-csv"]) document.getElementById(id).disabled = state !== "current";
+  }
 
   function band(value, unit) {
     if (value === null) return "";
@@ -119,7 +133,7 @@
     const q = (allowed) => JR.query(items, allowed);
     history.replaceState(null, "", "/joint?" + q());
     document.getElementById("link").href = "/joint?" + q();
-    document.getElementById("status").textContent = "Computing...";
+    setState("updating", "Updating: computing the case...");
     JR.clearErrors(form);
     document.getElementById("general-error").textContent = "";
     try {
@@ -133,15 +147,46 @@
       last = { joint: doc, max_fault: mf };
       cards(doc, mf);
       plotSweep(sw, doc); plotShape(sh); plotResponse(rsp);
-      document.getElementById("status").textContent = "Up to date: the numbers are those of jointride joint --json.";
+      setState("current", "Up to date: the numbers are those of jointride joint --json" +
+        (mf ? "." : "; the largest fault is not computed (see the message)."));
     } catch (e) {
       if (my !== seq) return;
       JR.showError(form, e.api || { detail: e.message }, document.getElementById("general-error"));
-      document.getElementById("status").textContent = "Not computed: see the message next to the field.";
+      setState("invalid", "Not computed: see the message next to the field; the greyed results are for the previous inputs.");
     }
   }
 
-  function later() { clearTimeout(timer); timer = setTimeout(update, 250); }
+  // Any change makes the results shown stale at once (and a request under way obsolete),
+  // not only when the recompute starts 250 ms later.
+  function later() {
+    seq++;
+    clearTimeout(timer);
+    setState("updating", "Updating: the greyed results are for the previous inputs...");
+    timer = setTimeout(update, 250);
+  }
+
+  // The live workbook of jointride joint --xlsx for the inputs shown (GET /api/joint/workbook).
+  async function downloadWorkbook() {
+    const box = document.getElementById("dl-status"), button = document.getElementById("dl-xlsx");
+    const items = JR.formItems(form).filter(([k]) => k !== "tire_mode_ui");
+    box.textContent = "Making the workbook (a few seconds)...";
+    delete box.dataset.saved;
+    button.disabled = true;
+    try {
+      const r = await fetch("/api/joint/workbook?" + JR.query(items, WORKBOOK));
+      if (!r.ok) {
+        const body = await r.json().catch(() => ({ detail: "HTTP " + r.status }));
+        box.textContent = "No workbook: " + body.detail;
+        JR.showError(form, body, document.getElementById("general-error"));
+        return;
+      }
+      const blob = await r.blob();
+      JR.download("jointride-joint.xlsx", blob, "application/octet-stream");
+      box.textContent = "Saved jointride-joint.xlsx (" + Math.round(blob.size / 1024) + " kB), the workbook of jointride joint --xlsx for these inputs.";
+      box.dataset.saved = "jointride-joint.xlsx";
+    } catch (e) { box.textContent = "The server did not answer."; }
+    finally { button.disabled = false; }
+  }
 
   function csv() {
     const lines = ["quantity,value,unit"];
@@ -158,8 +203,11 @@
   }
 
   JR.fromUrl(form);
-  if (new URLSearchParams(window.location.search).has("contact_length"))
-    form.querySelector("[name=tire_mode_ui][value=contact]").checked = true;
+  // The page opens on the README's case (contact length 150 mm); a link (a URL with a query)
+  // takes the contact length from the tire unless it names contact_length.
+  const linked = new URLSearchParams(window.location.search);
+  if ([...linked.keys()].length)
+    form.querySelector(`[name=tire_mode_ui][value=${linked.has("contact_length") ? "contact" : "tire"}]`).checked = true;
   tireMode();
   vehicleMode(false);
   form.addEventListener("input", later);
@@ -170,5 +218,6 @@
   });
   document.getElementById("dl-json").addEventListener("click", () => JR.download("joint-case.json", JSON.stringify(last, null, 2)));
   document.getElementById("dl-csv").addEventListener("click", () => JR.download("joint-case.csv", csv(), "text/csv"));
+  document.getElementById("dl-xlsx").addEventListener("click", downloadWorkbook);
   update();
 })();

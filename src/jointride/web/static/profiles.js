@@ -23,6 +23,7 @@
     progress.hidden = false; progress.value = 0;
     sent = { items: options(), files: [...fileList] };
     for (const b of document.querySelectorAll("[data-kind]")) b.disabled = true;
+    listFailures([]);
     xhr.upload.onprogress = (e) => { if (e.lengthComputable) { progress.value = e.loaded / e.total; status.textContent = "Uploading " + Math.round(100 * e.loaded / e.total) + " %"; } };
     xhr.upload.onload = () => { progress.removeAttribute("value"); status.textContent = "Uploaded; waiting for the server..."; };
     const failed = (code, body) => {
@@ -42,10 +43,14 @@
           return;
         }
         progress.hidden = true; progress.max = 1;
-        const body = job.result;
+        const body = job.result, secs = ((Date.now() - t0) / 1000).toFixed(1);
         if (job.status === 200 || (job.status === 422 && body.iri)) show(body);
         if (job.status !== 200) failed(job.status, body);
-        else status.textContent = "Done in " + ((Date.now() - t0) / 1000).toFixed(1) + " s (the numbers are those of jointride iri/faults --json).";
+        if (job.status === 200) status.textContent = "Done in " + secs + " s (the numbers are those of jointride iri/faults --json).";
+        else if (body.uploads) {
+          const ok = body.uploads.filter((u) => u.ok).length;
+          status.textContent = "Done in " + secs + " s: " + ok + " of " + body.uploads.length + " files processed; the others are listed by the downloads.";
+        }
       }).catch(() => { progress.hidden = true; status.textContent = "The server did not answer."; });
     };
     xhr.onload = () => {
@@ -79,10 +84,14 @@
       const cd = r.headers.get("content-disposition") || "";
       const m = /filename\*=utf-8''([^;]+)/i.exec(cd) || /filename="([^"]+)"/.exec(cd);
       const name = m ? decodeURIComponent(m[1]) : "report." + button.dataset.kind;
+      let left = [];  // the files the server left out, with their one-line errors
+      try { left = JSON.parse(r.headers.get("x-jointride-failed") || "[]"); } catch (e) { left = []; }
       const blob = await r.blob();
       JR.download(name, blob, "application/octet-stream");
-      box.textContent = "Saved " + name + " (" + Math.round(blob.size / 1024) + " kB).";
+      box.textContent = "Saved " + name + " (" + Math.round(blob.size / 1024) + " kB)" +
+        (left.length ? "; " + left.length + " file" + (left.length > 1 ? "s" : "") + " left out (listed below)." : ".");
       box.dataset.saved = name;
+      if (left.length) listFailures(left);
     } catch (e) { box.textContent = "The server did not answer."; }
     finally { button.disabled = false; }
   }
@@ -191,20 +200,29 @@ function smoothingTable(flt, I, ir) {
       x: c.joints.map((j) => j["fault" + fk]) })), JR.layout("Fault distribution (AASHTO R 36 sign)", "fault [" + F + "]", "joints", { barmode: "overlay" }), { responsive: true });
   }
 
+  // The files left out of the reports, each with its one-line error, beside the buttons.
+  function listFailures(lines) {
+    const ul = document.getElementById("dl-failures");
+    ul.innerHTML = lines.length ? "<li class=\"head\">Not in the reports:</li>" + lines.map((l) => `<li>${JR.esc(l)}</li>`).join("") : "";
+    ul.hidden = !lines.length;
+  }
+
+  // Records, plots and failures belong to an upload by the server's upload_id, never by
+  // name: two files may both be called profile.erd.
   function show(body) {
     last = body;
     let html = "";
     (body.errors || []).forEach((e) => { html += `<p class="error">${JR.esc(e)}</p>`; });
+    const of = (list, iri) => list.find((r) => r.upload_id === iri.upload_id);
     body.iri.files.forEach((iri, i) => {
-      const flt = body.faults.files.find((f) => f.source === iri.source);
-      const plot = body.plots.find((p) => p.source === iri.source);
-      html += fileSection(i, iri, flt, plot);
+      html += `<div class="file" data-upload="${JR.esc(iri.upload_id)}">` + fileSection(i, iri, of(body.faults.files, iri), of(body.plots, iri)) + "</div>";
     });
     report.innerHTML = html;
-    body.iri.files.forEach((iri, i) => draw(i, iri, body.faults.files.find((f) => f.source === iri.source), body.plots.find((p) => p.source === iri.source)));
+    body.iri.files.forEach((iri, i) => draw(i, iri, of(body.faults.files, iri), of(body.plots, iri)));
     document.getElementById("dl-iri").disabled = document.getElementById("dl-faults").disabled = false;
     for (const t of ["segments", "joints", "sections"]) document.getElementById("dl-" + t).disabled = !(body.csv || {})[t];
-    for (const b of document.querySelectorAll("[data-kind]")) b.disabled = !(body.iri.files.length && !(body.errors || []).length);
+    for (const b of document.querySelectorAll("[data-kind]")) b.disabled = !body.iri.files.length;
+    listFailures((body.uploads || []).filter((u) => !u.ok).flatMap((u) => u.errors));
   }
 
   JR.fromUrl(form);
