@@ -315,3 +315,212 @@ def test_channel_names_are_text_not_markup(page, live_server):
     assert page.evaluate("window.__xss") is None
     assert page.locator("#report img").count() == 0
     assert name in page.locator("#report").inner_text()
+
+
+# --------------------------------------------------------------------------- issue 19 item 3
+
+#: Records, in the page, every change of the status line and of the results: the status
+#: text, the results' state, the fault in its field and the PSI card at that moment.
+LOG = """() => { window.log = []; const rec = () => window.log.push({
+    status: document.getElementById('status').textContent,
+    state: document.getElementById('results').dataset.state,
+    fault: document.querySelector('[name=fault]').value,
+    psi: (document.querySelector('.card[data-key=psi] .value') || {}).textContent || null});
+  for (const id of ['status', 'results']) new MutationObserver(rec).observe(
+    document.getElementById(id), {childList: true, characterData: true, subtree: true,
+    attributes: true}); }"""
+
+
+def state(page):
+    return page.evaluate("""() => ({state: document.getElementById('results').dataset.state,
+        plots: document.getElementById('plots').dataset.state,
+        status: document.getElementById('status').textContent,
+        note: document.getElementById('stale-note').textContent,
+        opacity: Number(getComputedStyle(document.getElementById('results')).opacity),
+        json: document.getElementById('dl-json').disabled})""")
+
+
+def test_joint_results_are_greyed_while_not_current(page, live_server, capsys):
+    """Item 1: an invalid input or a pending recompute greys the results at once; the
+    status says "Up to date" only over the numbers of the inputs shown."""
+    base, _ = live_server
+    page.goto(base + "/joint")
+    wait_updated(page)
+    s = state(page)
+    assert s["state"] == s["plots"] == "current" and s["opacity"] == 1.0 and not s["json"]
+    assert s["note"] == ""
+    page.evaluate(LOG)
+    page.fill('[name="fault"]', "3")  # no unit: refused
+    s = state(page)  # at once, before the 250 ms of the recompute
+    assert s["state"] == s["plots"] == "updating" and s["status"].startswith("Updating")
+    assert s["opacity"] < 0.6 and s["json"] and s["note"].startswith("updating")
+    page.locator('[data-error-for="fault"]').wait_for(state="visible")
+    s = state(page)
+    assert s["state"] == "invalid" and s["status"].startswith("Not computed")
+    assert s["note"].startswith("not computed") and s["opacity"] < 0.6 and s["json"]
+    assert page.locator('.card[data-key="psi"]').count() == 1  # the old case, greyed
+    page.fill('[name="fault"]', "5mm")
+    s = state(page)
+    assert s["state"] == "updating" and not s["status"].startswith("Up to date")
+    wait_updated(page)
+    # a change while a request is under way makes its answer obsolete
+    page.fill('[name="fault"]', "6mm")
+    page.wait_for_function("document.getElementById('status').textContent"
+                           ".startsWith('Updating: computing')")
+    page.fill('[name="fault"]', "7mm")
+    assert state(page)["state"] == "updating"
+    wait_updated(page)
+    s = state(page)
+    assert s["state"] == "current" and s["opacity"] == 1.0 and s["note"] == ""
+    log = page.evaluate("window.log")
+    psi = {}
+    for entry in log:
+        up_to_date = entry["status"].startswith("Up to date")
+        assert up_to_date == (entry["state"] == "current"), entry
+        if not up_to_date:
+            continue
+        fault = entry["fault"]
+        if fault not in psi:
+            case = [a if a != "3mm" else fault for a in README_CASE]
+            psi[fault] = cli_json(capsys, "joint", *case, "--base-road", "1.0m/km",
+                                  "--no-time-domain", "--json")["psi"]
+        assert float(entry["psi"]) == shown(psi[fault]), entry  # the numbers of the inputs
+    assert set(psi) == {"5mm", "7mm"}  # 3 was refused; 6mm's answer came too late
+    assert log[-1]["fault"] == "7mm" and log[-1]["state"] == "current"
+
+
+def test_joint_workbook_download_has_the_page_inputs(page, live_server):
+    """Item 5: the workbook of jointride joint --xlsx for the inputs shown; 422 shown."""
+    from openpyxl import load_workbook
+
+    from jointride.export.joint_workbook import INPUTS
+    from jointride.units import parse_quantity
+
+    base, _ = live_server
+    page.goto(base + "/joint")
+    wait_updated(page)
+    page.fill('[name="fault"]', "4.5mm")
+    page.select_option('[name="pattern"]', "staircase")
+    page.fill('[name="speed"]', "50mph")
+    wait_updated(page)
+    with page.expect_download(timeout=4 * TIMEOUT_MS) as dl:  # seconds of openpyxl
+        page.click("#dl-xlsx")
+    assert dl.value.suggested_filename == "jointride-joint.xlsx"
+    wb = load_workbook(io.BytesIO(Path(dl.value.path()).read_bytes()))  # no suffix of its own
+
+    def cell(key):
+        sheet, ref = INPUTS[key].split("!")
+        return wb[sheet.strip("'")][ref.replace("$", "")].value
+
+    def q(name, kind):
+        return parse_quantity(page.input_value(f'[name="{name}"]'), kind)
+
+    assert cell("SlabLength") == pytest.approx(q("slab_length", "length"), rel=1e-12)
+    assert cell("JointWidthMM") == pytest.approx(1e3 * q("joint_width", "length"), rel=1e-12)
+    assert cell("FaultMM") == pytest.approx(1e3 * q("fault", "length"), rel=1e-12)
+    assert cell("ContactMM") == pytest.approx(1e3 * q("contact_length", "length"), rel=1e-12)
+    assert cell("SpeedKMH") == pytest.approx(3.6 * q("speed", "speed"), rel=1e-12)
+    assert cell("SpeedKMH") == pytest.approx(50 * 1.609344, rel=1e-12)  # 50 mph
+    assert cell("Pattern") == page.input_value('[name="pattern"]') == "staircase"
+    assert cell("ContactFrom") == "contact length"
+    assert (cell("BaseKind"), cell("BaseIRI")) == ("IRI", 1.0)  # the page's 1.0m/km
+    assert cell("Beta") == float(page.input_value('[name="beta"]'))
+    assert page.locator("#dl-status").inner_text().startswith("Saved jointride-joint.xlsx")
+    page.fill('[name="fault"]', "3")  # refused as the command line refuses it
+    page.click("#dl-xlsx")
+    page.wait_for_function("document.getElementById('dl-status').textContent"
+                           ".startsWith('No workbook: ')")
+    assert "Invalid value for '--fault': '3': no unit" in page.locator("#dl-status").inner_text()
+
+
+def doubled_erd(data: bytes) -> bytes:
+    """The ERD file with every elevation doubled, in exact decimal text."""
+    from decimal import Decimal
+
+    head, body = data.decode().split("END\n", 1)
+    rows = [" ".join(str(2 * Decimal(v)) for v in line.split()) for line in body.splitlines()]
+    return (head + "END\n" + "\n".join(rows) + "\n").encode()
+
+
+def test_profile_page_same_base_name_matched_by_upload_id(page, live_server, capsys,
+                                                          tmp_path):
+    """Item 4: run1/profile.erd and run2/profile.erd (different content) each get their
+    own faults and plots."""
+    base, _ = live_server
+    one = Path(EXAMPLE).read_bytes()
+    two = doubled_erd(one)
+    page.goto(base + "/profiles")
+    page.set_input_files("#files", files=[
+        {"name": "profile.erd", "mimeType": "text/plain", "buffer": one},
+        {"name": "profile.erd", "mimeType": "text/plain", "buffer": two}])
+    page.click("#analyse")
+    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+    sections = page.locator("#report .file")
+    assert sections.count() == 2
+    ids = [sections.nth(i).get_attribute("data-upload") for i in range(2)]
+    assert len(set(ids)) == 2
+    for i, data in enumerate((one, two)):
+        path = tmp_path / f"run{i + 1}.erd"
+        path.write_bytes(data)
+        iri = cli_json(capsys, "iri", str(path), "--json", "--workers", "1", "-q")
+        faults = cli_json(capsys, "faults", str(path), "--section-length", "0.1mi", "--json",
+                          "--workers", "1", "-q")
+        sec = sections.nth(i)
+        assert sec.locator("h2").first.inner_text().startswith("profile.erd: ")
+        for name in ("LWP", "RWP"):
+            assert float(sec.locator(f'.card[data-iri="{name}"] .value').inner_text()) == shown(
+                iri["files"][0]["channels"][name]["iri_m_per_km"])
+            assert float(sec.locator(f'.card[data-key="mean |fault| {name}"] .value')
+                         .inner_text()) == shown(
+                faults["files"][0]["channels"][name]["mean_abs_fault_mm"]), (i, name)
+    # each file's plot is its own: the second profile is twice the first
+    y0, y1 = (page.evaluate(f"document.getElementById('p-profile-{i}').data[0].y")
+              for i in (0, 1))
+    assert y1 == pytest.approx([2 * v for v in y0], rel=1e-12)
+    # and the joints marked on it are its own file's
+    j0, j1 = (page.evaluate(f"document.getElementById('p-profile-{i}').data[2].text")
+              for i in (0, 1))
+    assert j0 != j1
+
+
+def test_profile_page_reports_the_files_that_succeeded(page, live_server, capsys, tmp_path):
+    """Item 3: one failed file: reports of the others, the failure listed by the buttons."""
+    from openpyxl import load_workbook
+
+    base, _ = live_server
+    bad = b"distance_m,elevation_m\n0,0\n0.25,x\n"
+    (tmp_path / "bad.csv").write_bytes(bad)
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        assert main(["iri", "bad.csv", "-q", "--workers", "1"]) != 0
+    except SystemExit as exc:
+        assert exc.code != 0
+    finally:
+        os.chdir(cwd)
+    cli_line = [line.removeprefix("jointride: ") for line in capsys.readouterr().err
+                .splitlines() if line.startswith("jointride: bad.csv: ")][0]
+    page.goto(base + "/profiles")
+    page.set_input_files("#files", files=[
+        {"name": "good.erd", "mimeType": "text/plain", "buffer": Path(EXAMPLE).read_bytes()},
+        {"name": "bad.csv", "mimeType": "text/csv", "buffer": bad}])
+    page.click("#analyse")
+    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+    assert "1 of 2 files processed" in page.locator("#status").inner_text()
+    for b in ("#dl-xlsx", "#dl-xlsx-faults", "#dl-pdf", "#dl-pdf-faults"):
+        assert page.locator(b).is_enabled(), b
+    items = page.locator("#dl-failures li:not(.head)").all_inner_texts()
+    assert items == [cli_line]  # the command line's one line for the failed file
+    assert page.locator("#dl-failures").is_visible()
+    with page.expect_download() as dl:
+        page.click("#dl-xlsx")
+    wb = load_workbook(io.BytesIO(Path(dl.value.path()).read_bytes()))  # no suffix of its own
+    sources = [r[0] for r in wb["files"].iter_rows(min_row=2, values_only=True)]
+    assert sources == ["good.erd"]
+    summary = {r[0]: r[1] for r in wb["summary"].iter_rows(values_only=True)}
+    assert summary["failed: bad.csv"] == cli_line.split(": ", 1)[1]
+    assert "1 file left out" in page.locator("#dl-status").inner_text()
+    with page.expect_download() as dl:
+        page.click("#dl-pdf-faults")
+    assert dl.value.suggested_filename == "good.pdf"
+    assert Path(dl.value.path()).read_bytes()[:5] == b"%PDF-"

@@ -43,13 +43,13 @@
           return;
         }
         progress.hidden = true; progress.max = 1;
-        const body = job.result, secs = ((Date.now() - t0) / 1000).toFixed(1);
+        const body = job.result, took = ((Date.now() - t0) / 1000).toFixed(1);
         if (job.status === 200 || (job.status === 422 && body.iri)) show(body);
         if (job.status !== 200) failed(job.status, body);
-        if (job.status === 200) status.textContent = "Done in " + secs + " s (the numbers are those of jointride iri/faults --json).";
+        if (job.status === 200) status.textContent = "Done in " + took + " s (the numbers are those of jointride iri/faults --json).";
         else if (body.uploads) {
           const ok = body.uploads.filter((u) => u.ok).length;
-          status.textContent = "Done in " + secs + " s: " + ok + " of " + body.uploads.length + " files processed; the others are listed by the downloads.";
+          status.textContent = "Done in " + took + " s: " + ok + " of " + body.uploads.length + " files processed; the others are listed by the downloads.";
         }
       }).catch(() => { progress.hidden = true; status.textContent = "The server did not answer."; });
     };
