@@ -35,3 +35,16 @@ def live_server(tmp_path_factory):
     yield f"http://127.0.0.1:{config.port}", temp_root
     server.should_exit = True
     thread.join(timeout=10)
+
+
+@pytest.fixture(scope="session")
+def doubled_example():
+    """The example ERD file with every elevation doubled, in exact decimal text
+    (2 x -2.668 = -5.336): another profile of the same layout, IRI twice the example's."""
+    from decimal import Decimal
+    from importlib.resources import files
+
+    data = (files("jointride") / "data" / "example_jcp.erd").read_bytes()
+    head, body = data.decode().split("END\n", 1)
+    rows = [" ".join(str(2 * Decimal(v)) for v in line.split()) for line in body.splitlines()]
+    return (head + "END\n" + "\n".join(rows) + "\n").encode()

@@ -200,6 +200,14 @@ def test_joint_page_shows_the_error_at_the_field(page, live_server, capsys):
     assert "bad" in page.locator('[name="fault"]').get_attribute("class")
 
 
+def analyse(page, uploads):
+    """Put ``(name, bytes)`` files in the file field, press Analyse, wait until done."""
+    page.set_input_files("#files", files=[{"name": n, "mimeType": "text/plain", "buffer": b}
+                                          for n, b in uploads])
+    page.click("#analyse")
+    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+
+
 def test_profile_page_reports_the_example(page, live_server, capsys):
     base, _ = live_server
     page.goto(base + "/profiles")
@@ -253,11 +261,7 @@ def test_profile_page_shows_progress_of_two_files(page, live_server):
         document.getElementById('status'), {childList: true, characterData: true,
         subtree: true}); }""")
     data = Path(EXAMPLE).read_bytes()
-    page.set_input_files("#files", files=[
-        {"name": "north.erd", "mimeType": "text/plain", "buffer": data},
-        {"name": "south.erd", "mimeType": "text/plain", "buffer": data}])
-    page.click("#analyse")
-    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+    analyse(page, [("north.erd", data), ("south.erd", data)])
     seen = page.evaluate("window.seen")
     steps = [t for t in seen if t.startswith(("file 1 of 2: ", "file 2 of 2: "))]
     assert steps, seen  # the first poll comes right after the upload: at least one step
@@ -433,28 +437,14 @@ def test_joint_workbook_download_has_the_page_inputs(page, live_server):
     assert "Invalid value for '--fault': '3': no unit" in page.locator("#dl-status").inner_text()
 
 
-def doubled_erd(data: bytes) -> bytes:
-    """The ERD file with every elevation doubled, in exact decimal text."""
-    from decimal import Decimal
-
-    head, body = data.decode().split("END\n", 1)
-    rows = [" ".join(str(2 * Decimal(v)) for v in line.split()) for line in body.splitlines()]
-    return (head + "END\n" + "\n".join(rows) + "\n").encode()
-
-
 def test_profile_page_same_base_name_matched_by_upload_id(page, live_server, capsys,
-                                                          tmp_path):
+                                                          tmp_path, doubled_example):
     """Item 4: run1/profile.erd and run2/profile.erd (different content) each get their
     own faults and plots."""
     base, _ = live_server
-    one = Path(EXAMPLE).read_bytes()
-    two = doubled_erd(one)
+    one, two = Path(EXAMPLE).read_bytes(), doubled_example
     page.goto(base + "/profiles")
-    page.set_input_files("#files", files=[
-        {"name": "profile.erd", "mimeType": "text/plain", "buffer": one},
-        {"name": "profile.erd", "mimeType": "text/plain", "buffer": two}])
-    page.click("#analyse")
-    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+    analyse(page, [("profile.erd", one), ("profile.erd", two)])
     sections = page.locator("#report .file")
     assert sections.count() == 2
     ids = [sections.nth(i).get_attribute("data-upload") for i in range(2)]
@@ -501,11 +491,7 @@ def test_profile_page_reports_the_files_that_succeeded(page, live_server, capsys
     cli_line = [line.removeprefix("jointride: ") for line in capsys.readouterr().err
                 .splitlines() if line.startswith("jointride: bad.csv: ")][0]
     page.goto(base + "/profiles")
-    page.set_input_files("#files", files=[
-        {"name": "good.erd", "mimeType": "text/plain", "buffer": Path(EXAMPLE).read_bytes()},
-        {"name": "bad.csv", "mimeType": "text/csv", "buffer": bad}])
-    page.click("#analyse")
-    page.wait_for_function("document.getElementById('status').textContent.startsWith('Done')")
+    analyse(page, [("good.erd", Path(EXAMPLE).read_bytes()), ("bad.csv", bad)])
     assert "1 of 2 files processed" in page.locator("#status").inner_text()
     for b in ("#dl-xlsx", "#dl-xlsx-faults", "#dl-pdf", "#dl-pdf-faults"):
         assert page.locator(b).is_enabled(), b
