@@ -294,8 +294,10 @@ def joint_workbook_bytes(items: list[tuple[str, str]]) -> bytes:
 
     Examples
     --------
-    >>> joint_workbook_bytes([("fault", "3mm")])[:2]
-    b'PK'
+    >>> joint_workbook_bytes([("fault", "3")])  # checked before the seconds of writing
+    Traceback (most recent call last):
+    ...
+    jointride.web.api.OptionError: Invalid value for '--fault': '3': no unit ...
     """
     import io
 
@@ -1009,8 +1011,10 @@ def failed_header(failed: list[str]) -> dict[str, str]:
 
     Examples
     --------
-    >>> failed_header(["b\u00e4d.csv: FormatError: line 3"])
-    {'X-Jointride-Failed': '["b\\u00e4d.csv: FormatError: line 3"]'}
+    >>> import json
+    >>> value = failed_header(["b\u00e4d.csv: FormatError: line 3"])[FAILED_HEADER]
+    >>> value.isascii(), json.loads(value)
+    (True, ['b\u00e4d.csv: FormatError: line 3'])
     >>> failed_header([])
     {}
     """
