@@ -16,10 +16,23 @@ from jointride.web.api import create_app  # noqa: E402
 schema = schemathesis.openapi.from_asgi("/openapi.json", create_app())
 
 
+@pytest.fixture()
+def quick_workbook(monkeypatch):
+    """The calculator's workbook (``GET /api/joint/workbook``) as an empty book: writing the
+    real one takes seconds of openpyxl per valid case, hundreds of them here. Its options
+    are still parsed and checked as the CLI's; the book itself is tested in
+    test_web_reports.py (cell for cell the CLI's)."""
+    from openpyxl import Workbook
+
+    import jointride.export.joint_workbook as jw
+
+    monkeypatch.setattr(jw, "joint_workbook", lambda geometry, **kwargs: Workbook())
+
+
 @schema.parametrize()
 @settings(max_examples=8, deadline=None, derandomize=True,
           suppress_health_check=list(HealthCheck))
-def test_no_server_error(case):
+def test_no_server_error(case, quick_workbook):
     response = case.call_and_validate(checks=[not_a_server_error])
     if 400 <= response.status_code < 500 and "json" in response.headers.get(
             "content-type", ""):
