@@ -64,7 +64,9 @@ def _written_fields(src: str, line: int | None, written: dict[str, Any]) -> dict
 
 
 def sidecar_path(path: str | os.PathLike) -> str:
-    """The metadata sidecar :func:`write_csv` writes beside a CSV file: ``<path>.json``.
+    """The metadata sidecar beside a CSV file: ``<path>.json``.
+
+    :func:`jointride.io.text.write_csv` writes it, :func:`jointride.io.text.read_text` reads it.
 
     Parameters
     ----------
