@@ -440,7 +440,7 @@ class _Outputs:
         self._plots(res.path, out)
         self._pdf(res.path, out)
         if self.book is not None:
-            self.book.add(res.path, out.record, out.files)
+            self.book.add(res.path, out.record, out.files, out.survey)
         self._tables(res.path, out)
         self._print(out)
 

@@ -51,9 +51,11 @@ def _sample_rows(path: str | os.PathLike, n: int) -> tuple[list[str], list[str]]
 def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
     """How a file writes decimal commas, if it does: its separator and why; None if not.
 
-    Two layouts are read (issue: European spreadsheets write ``-2,668`` for -2.668):
+    Three layouts are read (issue: European spreadsheets write ``-2,668`` for -2.668):
 
     * fields separated by ``;`` or tabs, values with a comma (``0;-2,668;-2,708``);
+    * fields separated by spaces, every row's values numbers, with a comma in each row
+      (``0,25 -2,668 -2,708``);
     * one value per row: every row two whole numbers joined by a comma
       (``-2,668``), under a header of one name, or without a header when the
       first numbers do not increase (a distance column would) and every second
@@ -67,8 +69,8 @@ def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
     Returns
     -------
     dict or None
-        ``{"separator": ";" | "\t" | None, "reason": str}``; None for a file with
-        decimal points.
+        ``{"separator": ";" | "\t" | " " | None, "reason": str}`` (``" "``: runs of
+        whitespace; None: one column); None for a file with decimal points.
 
     Raises
     ------
@@ -89,6 +91,13 @@ def decimal_comma(path: str | os.PathLike) -> dict[str, Any] | None:
                 return {"separator": sep, "reason": f"fields separated by {sep!r} hold "
                         "numbers with a comma (as -2,668)"}
             return None
+    tokens = [r.split() for r in data]
+    if all(len(t) >= 2 for t in tokens) and all(
+            _COMMA_NUMBER.fullmatch(v) or _NUMBER.fullmatch(v) or v in _NA_SET
+            for t in tokens for v in t) and all(
+            any(_COMMA_NUMBER.fullmatch(v) for v in t) for t in tokens):
+        return {"separator": " ", "reason": "fields separated by whitespace hold numbers "
+                "with a comma (as -2,668)"}
     pairs = [_INT_COMMA_INT.fullmatch(r) for r in data]
     if not all(pairs) or len(data) < 2:
         return None

@@ -181,6 +181,9 @@ def read_header_line(handle: io.BufferedReader, path: object, line_no: int) -> b
 def data_end(handle: io.BufferedReader, start: int) -> int:
     """Byte offset just after the last non-whitespace byte at or after ``start``. [byte]
 
+    One DOS end-of-file mark (Ctrl-Z, byte 0x1A) as the file's last non-blank byte, as
+    old DOS editors and profiler software write, is not data.
+
     Parameters
     ----------
     handle : io.BufferedReader
@@ -202,11 +205,14 @@ def data_end(handle: io.BufferedReader, start: int) -> int:
     handle.seek(0, os.SEEK_END)
     end = handle.tell()
     block = 65536
+    mark = True  # a Ctrl-Z may still come (only the last non-blank byte can be one)
     while end > start:
         lo = max(start, end - block)
         handle.seek(lo)
         chunk = handle.read(end - lo)
         stripped = chunk.rstrip()
+        if mark and stripped.endswith(b"\x1a"):
+            stripped, mark = stripped[:-1].rstrip(), False
         if stripped:
             return lo + len(stripped)
         end = lo

@@ -70,16 +70,16 @@ def _read_decimal_comma(path: str | os.PathLike, how: dict[str, Any], kwargs: di
                 else:
                     out.write(raw.replace(b",", b"."))
         try:
-            profile = read_text(target, **{**kwargs, "delimiter": sep if sep else ","},
-                                _decimal=False)
+            delimiter = None if sep == " " else sep if sep else ","  # None: whitespace
+            profile = read_text(target, **{**kwargs, "delimiter": delimiter}, _decimal=False)
         except FormatError as exc:  # named by the file the user gave
             raise FormatError(src, exc.line, exc.problem.replace(target, src)) from None
         except InputError as exc:
             raise InputError(str(exc).replace(target, src)) from None
     profile.source = src
     profile.metadata["decimal_comma"] = how["reason"] + "; read with ',' as the decimal mark"
-    profile.metadata["delimiter"] = {"value": {None: None, "\t": "\\t"}.get(sep, sep),
-                                     "inferred": True}
+    shown = {None: None, " ": None, "\t": "\\t"}.get(sep, sep)  # None: whitespace
+    profile.metadata["delimiter"] = {"value": shown, "inferred": True}
     return profile
 
 
