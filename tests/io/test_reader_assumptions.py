@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from jointride import read_profile
@@ -210,12 +210,16 @@ def test_increasing_first_numbers_are_a_distance_column(tmp_path):
 
 @settings(max_examples=25, deadline=None)
 @given(st.lists(st.floats(-50, 50, allow_nan=False), min_size=3, max_size=40))
+@example([0.0, 0.0, 0.00635])  # a binary tie: written 0,0063
 def test_decimal_comma_values_read_as_written(tmp_path_factory, values):
     path = tmp_path_factory.mktemp("dc") / "v.csv"
     path.write_text("x;z\n" + "".join(f"{_comma(i * 0.25, '{:.2f}')};{_comma(v, '{:.4f}')}\n"
                                      for i, v in enumerate(values)))
     p = read_profile(path, distance_column="x")
-    np.testing.assert_allclose(p.channel("z"), np.round(values, 4), atol=1e-12)
+    # the values as written (4 decimals by str.format; np.round differs at binary ties
+    # such as 0.00635, written 0.0063)
+    written = [float(f"{v:.4f}") for v in values]
+    np.testing.assert_allclose(p.channel("z"), written, atol=1e-12)
 
 
 # ------------------------------------------------------------------- gzip, UTF-16, long lines
