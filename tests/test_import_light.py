@@ -35,3 +35,24 @@ def test_command_line_start_does_not_import_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_iri_of_a_small_file_imports_no_pandas_numba_or_scipy():
+    """``jointride iri`` on the 500 m example: the numpy block parser, the numpy E1926
+    path and the numpy tire envelope; pandas, numba and scipy (0.3-1.5 s each to import
+    on a busy machine) stay unloaded."""
+    code = ("import sys, io, contextlib\n"
+            "from importlib.resources import files\n"
+            "from jointride.cli import main\n"
+            "example = str(files('jointride') / 'data' / 'example_jcp.erd')\n"
+            "buf = io.StringIO()\n"
+            "with contextlib.redirect_stdout(buf):\n"
+            "    try:\n"
+            "        main(['iri', example, '--json'])\n"
+            "    except SystemExit as exc:\n"
+            "        assert exc.code in (0, None), exc.code\n"
+            "assert '\"iri_m_per_km\"' in buf.getvalue()\n"
+            "print(sorted(m for m in ('pandas', 'numba', 'scipy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"

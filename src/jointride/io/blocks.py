@@ -237,6 +237,50 @@ def _parser_cached() -> bool:
     return all(has_compiled_code(d) for d in (_fastparse._parse_chunk, _fastparse._parse_all))
 
 
+#: Blocks up to this size that the compiled parser does not read (it is not loaded) are
+#: tried with numpy's text parser before pandas': importing pandas costs 0.3-1.5 s of a
+#: command's start-up, numpy parses about 45 MB/s. [byte]
+NUMPY_BLOCK_MAX = 8 << 20
+#: The bytes a block read by numpy may hold: digits, signs, points, exponents, blanks.
+_PLAIN_NUMERIC = b"0123456789+-.eE \t\n"
+
+
+def _numpy_block(handle: io.BufferedReader, start: int, end: int, ncols: int,
+                 sep: str | None) -> NDArray | None:
+    """The block ``[start, end)`` by ``numpy.loadtxt``, or None to leave it to pandas.
+
+    Only a block of plain decimal numbers is taken: every byte a digit, sign, point,
+    exponent letter, blank, line end or ``sep``, CR only before LF, no blank line, every
+    row ``ncols`` values.  NaN tokens, empty fields, blank lines (dropout rows),
+    trailing separators and every malformed row go to pandas' C parser (the reference
+    path), which reads or names them.  On such a block both parsers round each token
+    correctly to the nearest float64 (tested against the reference path), so the values
+    are the same.
+    """
+    if end - start > NUMPY_BLOCK_MAX:
+        return None
+    handle.seek(start)
+    raw = handle.read(end - start)
+    if b"\r" in raw:
+        raw = raw.replace(b"\r\n", b"\n")
+    extra = sep.encode("ascii") if sep else b""
+    if raw.translate(None, _PLAIN_NUMERIC + extra):
+        return None
+    lines = raw.split(b"\n")
+    if any(not line.strip() for line in lines):
+        return None  # a blank line is a row of dropouts for the reference path
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            values = np.loadtxt(lines, delimiter=sep, dtype=np.float64, ndmin=2,
+                                comments=None, encoding="latin-1")
+    except (ValueError, UserWarning):
+        return None
+    if values.shape != (len(lines), ncols):
+        return None
+    return values
+
+
 class _Bad(Exception):
     """The compiled parser rejected a line that the reference (pandas) path may accept."""
 
@@ -424,6 +468,8 @@ def read_block(
                                   unterminated, expected_rows)
         except _Bad:
             values = None
+    if values is None and engine == "auto" and sep in _FAST_SEPS and not trailing:
+        values = _numpy_block(handle, start, end, ncols, sep)
     if values is None:
         values = _pandas_block(path, handle, start, end, first_line, ncols, sep, trailing)
     values = _reject_infinite(path, values, first_line)

@@ -1,0 +1,49 @@
+"""The numeric-block parser's numpy path (small blocks, no pandas import) against the
+reference path (pandas' C parser) and Python's ``float``."""
+
+import io
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from jointride.io import blocks
+
+
+def _reader(raw: bytes) -> io.BufferedReader:
+    return io.BufferedReader(io.BytesIO(raw))
+
+
+@settings(max_examples=80, deadline=None)
+@given(n=st.integers(1, 200), ncols=st.integers(1, 3), sep=st.sampled_from([None, ",", ";"]),
+       fmt=st.sampled_from(["%.3f", "%.9g", "%.17g", "%.6e", "%.12f"]),
+       scale=st.floats(1e-6, 1e6), crlf=st.booleans(), seed=st.integers(0, 2**32 - 1))
+def test_numpy_path_equals_the_reference_path(n, ncols, sep, fmt, scale, crlf, seed):
+    vals = np.random.default_rng(seed).normal(scale=scale, size=(n, ncols))
+    joiner = sep or "  "
+    raw = "\n".join(joiner.join(fmt % v for v in row) for row in vals).encode()
+    if crlf:
+        raw = raw.replace(b"\n", b"\r\n")
+    got = blocks._numpy_block(_reader(raw), 0, len(raw), ncols, sep)
+    ref = blocks._pandas_block("x.csv", _reader(raw), 0, len(raw), 1, ncols, sep, False)
+    assert got is not None
+    np.testing.assert_array_equal(got, ref)
+    # each value is the nearest float64 to its token, as Python's float gives it
+    tokens = raw.replace(b"\r", b"").replace(b",", b" ").replace(b";", b" ").split()
+    assert got.ravel().tolist() == [float(t) for t in tokens]
+
+
+@pytest.mark.parametrize("raw", [
+    b"1 2\n\n3 4",        # a blank line is a row of dropouts (reference path)
+    b"1 NaN\n3 4",        # NaN tokens
+    b"1,,2\n3,4,5",       # an empty field
+    b"1 2\n3",            # a short row (the reference path names it)
+    b"1 2 3\n4 5 6",      # more values than columns
+    b"1e 2\n3 4",         # not a number
+    b"0x1 2\n3 4",        # letters
+    b"1 2\r3 4",          # a lone CR
+])
+def test_anything_but_plain_rows_goes_to_the_reference_path(raw):
+    sep = "," if b"," in raw else None
+    assert blocks._numpy_block(_reader(raw), 0, len(raw), 2 if sep is None else 3, sep) is None
