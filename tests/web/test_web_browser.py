@@ -503,7 +503,7 @@ def test_profile_page_reports_the_files_that_succeeded(page, live_server, capsys
     wb = load_workbook(io.BytesIO(Path(dl.value.path()).read_bytes()))  # no suffix of its own
     sources = [r[0] for r in wb["files"].iter_rows(min_row=2, values_only=True)]
     assert sources == ["good.erd"]
-    summary = {r[0]: r[1] for r in wb["summary"].iter_rows(values_only=True)}
+    summary = {r[0]: r[1] for r in wb["run"].iter_rows(values_only=True)}
     assert summary["failed: bad.csv"] == cli_line.split(": ", 1)[1]
     assert "1 file left out" in page.locator("#dl-status").inner_text()
     with page.expect_download() as dl:

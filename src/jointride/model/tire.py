@@ -168,8 +168,9 @@ def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
     n, h = y.shape[0], drop.shape[0] // 2
     yp = _pad_nearest(y, h, h)
     out = yp[0:n] - drop[0]
+    tmp = np.empty_like(out)  # one buffer for the shifted rims (memory: 3 profiles)
     for j in range(1, drop.shape[0]):
-        np.fmax(out, yp[j:j + n] - drop[j], out=out)
+        np.fmax(out, np.subtract(yp[j:j + n], drop[j], out=tmp), out=out)
     if not np.isfinite(y).all():  # fmax skips NaN: mark every span that reaches one
         bad = np.convolve(~np.isfinite(y), np.ones(2 * h + 1), mode="same") > 0
         out[bad] = np.nan
@@ -208,7 +209,9 @@ def moving_average(y: NDArray, size: int) -> NDArray:
     steps = np.empty(n)
     steps[0] = np.cumsum(yp[:size])[-1]
     np.subtract(yp[size:], yp[:n - 1], out=steps[1:])
-    out = np.cumsum(steps) / size
+    del yp
+    out = np.cumsum(steps, out=steps)  # in place: the same sequential sums
+    out /= size
     if bad.any():
         hit = np.convolve(_pad_nearest(bad, before, size - before - 1), np.ones(size),
                           mode="valid") > 0
