@@ -322,13 +322,14 @@ def test_upload_directory_is_private(tmp_path, monkeypatch):
     seen = {}
     real = api.profile_documents
 
-    def spy(directory, form):
+    def spy(directory, form, progress=None):
         seen["mode"] = os.stat(directory).st_mode & 0o777
         seen["files"] = sorted(os.listdir(directory))
-        return real(directory, form)
+        return real(directory, form, progress)
 
     monkeypatch.setattr(api, "profile_documents", spy)
-    client = TestClient(create_app(temp_root=str(tmp_path)))
+    # long work in this process's threads (a worker process would not see the spy)
+    client = TestClient(create_app(temp_root=str(tmp_path), long_workers=0))
     with open(EXAMPLE, "rb") as fh:
         got = client.post("/api/profiles", files=[("files", ("a b.erd", fh.read()))],
                           data={"model": "false"})

@@ -72,7 +72,16 @@ class ByteSize(click.ParamType):
               help="A further Host name the app answers to (repeatable) [default: the "
               "--host address; 127.0.0.1 and localhost for a loopback one]. Other Host "
               "headers get HTTP 421, which stops DNS-rebinding pages.")
-def serve_command(host: str, port: int, max_upload: int, allow_hosts: tuple[str, ...]) -> None:
+@click.option("--long-workers", type=click.IntRange(0, 256), default=None, metavar="N",
+              help="Worker processes for sweeps, uploads and reports; the joint cases run "
+              "beside them in the server's threads [default: one fewer than the cores, at "
+              "least 1; 0: all in the server's threads].")
+@click.option("--read-timeout", type=click.FloatRange(0.1, 3600), default=10.0,
+              show_default=True, metavar="SECONDS",
+              help="Seconds a request's headers may take (then 408 and the connection is "
+              "closed), and the grace after which its body must arrive at 10 kB/s or more.")
+def serve_command(host: str, port: int, max_upload: int, allow_hosts: tuple[str, ...],
+                  long_workers: int | None, read_timeout: float) -> None:
     """Serve the joint calculator and the profile report at http://HOST:PORT/ (Ctrl-C stops).
 
     The pages use the JSON API documented at /docs; nothing is loaded from the internet.
@@ -81,13 +90,15 @@ def serve_command(host: str, port: int, max_upload: int, allow_hosts: tuple[str,
         import uvicorn
 
         from ..web.api import create_app
-        from ..web.security import allowed_hosts
+        from ..web.security import allowed_hosts, header_deadline_protocol
     except ImportError as exc:
         raise click.ClickException(f"jointride serve needs the web extra ({exc.name} is "
                                    "missing): pip install 'jointride[web]'") from None
     click.echo(f"jointride: serving http://{host}:{port}/ (joint calculator at /joint, "
                f"profile report at /profiles, API at /docs); Ctrl-C stops", err=True)
-    app = create_app(max_upload_bytes=max_upload, hosts=allowed_hosts(host, port, allow_hosts))
-    # an idle connection (or one sending its headers byte by byte) is closed after 5 s idle
+    app = create_app(max_upload_bytes=max_upload, hosts=allowed_hosts(host, port, allow_hosts),
+                     long_workers=long_workers, read_timeout=read_timeout)
+    # an idle connection is closed after 5 s; headers sent slowly after --read-timeout
     uvicorn.run(app, host=host, port=port, log_level="warning", timeout_keep_alive=5,
-                h11_max_incomplete_event_size=16 * 1024)
+                h11_max_incomplete_event_size=16 * 1024,
+                http=header_deadline_protocol(read_timeout))

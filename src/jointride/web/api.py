@@ -794,6 +794,34 @@ def profile_documents(directory: str, form: UploadForm,
     return body, body["errors"][0] if body["errors"] else ""
 
 
+def profile_documents_json(directory: str, form: UploadForm,
+                           progress: Callable[[int, int, str, str], None] | None = None
+                           ) -> tuple[bytes, str]:
+    """The body of ``POST /api/profiles`` as JSON bytes (made in the worker process).
+
+    Parameters
+    ----------
+    directory : str
+        The request's temporary directory holding the files.
+    form : UploadForm
+        The options and the stored files.
+    progress : callable, optional
+        As for :func:`profile_documents`.
+
+    Returns
+    -------
+    body : bytes
+        :func:`profile_documents`' body; on a failed file, with ``detail`` (the first
+        failure line) and ``field`` (``files``) first, the 422 body.
+    error : str
+        The first failure line, ``""`` when every file was processed.
+    """
+    from .work import json_bytes
+
+    body, error = profile_documents(directory, form, progress)
+    return json_bytes({"detail": error, "field": "files", **body} if error else body), error
+
+
 #: The reports of ``POST /api/reports/{kind}``: media type and file name suffix.
 REPORT_KINDS = {"xlsx": ("application/vnd.openxmlformats-officedocument.spreadsheetml.sheet",
                          ".xlsx"),
@@ -928,6 +956,8 @@ class Job:
         :func:`time.monotonic` when it finished. [s]
     task : asyncio.Task or None
         The task processing it (held so that it is not collected).
+    progress : jointride.web.work.ProgressFile or None
+        Where the process doing it writes its stage.
     """
 
     id: str
@@ -940,9 +970,17 @@ class Job:
     status: int = 200
     finished: float | None = None
     task: Any = None
+    progress: Any = None
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self, seen: dict[str, Any] | None = None) -> dict[str, Any]:
         """The job as ``GET /api/jobs/{id}`` answers: state, progress, and the result.
+
+        Parameters
+        ----------
+        seen : dict, optional
+            The stage last reported by the process doing it (``files_done``, ``stage``
+            as in :data:`STAGES`, ``file``: :meth:`jointride.web.work.ProgressFile.read`);
+            ignored once the job has finished.
 
         Returns
         -------
@@ -956,7 +994,15 @@ class Job:
         >>> Job("x", 4, state="running", files_done=1, stage="detecting joints").to_dict()[
         ...     "message"]
         'file 2 of 4: detecting joints'
+        >>> Job("x", 4).to_dict({"files_done": 2, "stage": "plots", "file": "c.erd"})[
+        ...     "message"]
+        'file 3 of 4: preparing plots'
         """
+        if seen and self.finished is None:
+            self.state = "running"
+            self.files_done = int(seen.get("files_done", self.files_done))
+            self.stage = STAGES.get(str(seen.get("stage")), str(seen.get("stage")))
+            self.file = str(seen.get("file", ""))
         if self.state in ("queued", "running"):
             n = min(self.files_done + 1, self.files_total)
             message = f"file {n} of {self.files_total}: " + (
@@ -1123,7 +1169,8 @@ def _plotly_js() -> str:
 
 
 def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None = None,
-               hosts: list[str] | None = None) -> Any:
+               hosts: list[str] | None = None, long_workers: int | None = None,
+               read_timeout: float | None = None) -> Any:
     """The FastAPI application: the two pages, their static files and the JSON API.
 
     Parameters
@@ -1135,6 +1182,14 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     hosts : list of str, optional
         ``Host`` names answered (:func:`jointride.web.security.allowed_hosts`; ``["*"]``:
         any) [default: the loopback names, and ``testserver`` of the test client].
+    long_workers : int, optional
+        Worker processes of sweeps, uploads and reports (``jointride serve
+        --long-workers``; 0: the server's threads) [default: one fewer than the cores,
+        at least one: :func:`jointride.web.work.default_processes`].
+    read_timeout : float, optional
+        Grace of a request body before it must keep up
+        :data:`jointride.web.security.BODY_MIN_RATE` (``jointride serve
+        --read-timeout``) [default :data:`jointride.web.security.READ_TIMEOUT_S`]. [s]
 
     Returns
     -------
@@ -1151,45 +1206,41 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     >>> client.get("/api/joint", params={"fault": "3"}).status_code
     422
     """
-    from anyio import CapacityLimiter, to_thread
     from fastapi import FastAPI, Request
-    from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
+    from fastapi.responses import FileResponse, JSONResponse, RedirectResponse, Response
     from fastapi.staticfiles import StaticFiles
 
     from ..cli.model import joint_command, max_fault_command, sweep_command
+    from .work import ProgressFile, WorkPools, default_processes, json_body
 
-    # CPU-bound work runs in worker threads, in two capped pools: quick model cases (one
-    # thread per core) and uploads (one per core but one, so that a core stays free for the
-    # what-if cases of other users however many uploads arrive; one on a single core).
-    # Without the cap, 20 concurrent requests time-slice 20 threads (and their BLAS pools)
-    # over the cores and every answer comes late; with it they queue and each runs at full
-    # speed. One pair per event loop (a limiter belongs to its loop).
-    cores = max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                else (os.cpu_count() or 1))
-    # sweeps (up to about a second each, jointride.budget) queue on their own slots, so the
-    # quick cases keep their own
-    slots = {"model": cores, "profiles": max(1, cores - 1), "sweep": max(1, cores - 1)}
-    limiters: dict[tuple[str, int], Any] = {}
+    # quick model cases run in the server's threads (one per core); sweeps, uploads and
+    # reports in worker processes (one fewer than the cores), so that they neither hold
+    # the interpreter lock the model cases need nor take the last core (jointride.web.work)
+    work = WorkPools(default_processes() if long_workers is None else long_workers)
+    from .security import READ_TIMEOUT_S
 
-    async def run_in_threadpool(func: Any, *args: Any, kind: str = "model") -> Any:
-        import asyncio
-
-        key = (kind, id(asyncio.get_running_loop()))
-        if key not in limiters:
-            limiters[key] = CapacityLimiter(slots[kind])
-        return await to_thread.run_sync(func, *args, limiter=limiters[key])
+    read_timeout = READ_TIMEOUT_S if read_timeout is None else read_timeout
 
     if not (isinstance(max_upload_bytes, int) and max_upload_bytes > 0):
         raise InputError(f"max_upload_bytes={max_upload_bytes!r}: expected a whole number of "
                          "bytes > 0")
+    from contextlib import asynccontextmanager
+
+    @asynccontextmanager
+    async def lifespan(_: Any) -> Any:
+        work.warm()  # the worker processes start with the server, not with its first sweep
+        yield
+
     app = FastAPI(docs_url=None, redoc_url=None,  # their pages load scripts from a CDN
+                  lifespan=lifespan,
                   title="jointride", summary="Joint model and measured profiles: the JSON API "
                   "behind the joint calculator and the profile report.",
                   description="Values take units as on the command line (`fault=3mm`, "
                   "`speed=50mph`); an invalid value gets HTTP 422 with the command line's "
                   "message in `detail` and the option in `field`.")
-    from .security import GuardMiddleware, allowed_hosts
+    from .security import BodyDeadlineMiddleware, GuardMiddleware, allowed_hosts
 
+    app.add_middleware(BodyDeadlineMiddleware, grace=read_timeout)  # inside the guard
     app.add_middleware(GuardMiddleware, hosts=hosts if hosts is not None else [
         *allowed_hosts("127.0.0.1"), "testserver"])
     static = _static_dir()
@@ -1212,14 +1263,14 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     async def api_joint(request: Request) -> Any:
         """The document of `jointride joint --json`: IRI three ways (Eq. 12, exact, E1926),
         sigma_J (Eq. 9), PSI (Eq. 10) and, with `base_road`, the IRI increase and PSI loss."""
-        return await run_in_threadpool(joint_document, items(request))
+        return await work.model(joint_document, items(request))
 
     @app.get("/api/max-fault", openapi_extra={"parameters": _openapi_parameters(
         max_fault_command)}, responses={422: error_doc}, tags=["joint model"])
     async def api_max_fault(request: Request) -> Any:
         """The document of `jointride max-fault --json`: the largest fault that keeps
         `target` within `limit` (the QC/QA inverse)."""
-        return await run_in_threadpool(max_fault_document, items(request))
+        return await work.model(max_fault_document, items(request))
 
     sweep_params = [{"name": "parameter", "in": "query", "required": True,
                      "description": "The swept parameter.", "schema": {"type": "string"}},
@@ -1230,20 +1281,21 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     async def api_sweep(request: Request) -> Any:
         """The document of `jointride sweep PARAMETER --json`: one row per value (the
         paper's Figures 3 and 4 for `parameter=fault`)."""
-        return await run_in_threadpool(sweep_document_of, items(request), kind="sweep")
+        return Response(await work.long(json_body, sweep_document_of, items(request)),
+                        media_type="application/json")
 
     @app.get("/api/joint/shape", openapi_extra=joint_params(), responses={422: error_doc},
              tags=["joint model"])
     async def api_shape(request: Request) -> Any:
         """The profile the tire follows, two periods (`distance_m`, `elevation_mm`)."""
-        return await run_in_threadpool(joint_shape, items(request))
+        return await work.model(joint_shape, items(request))
 
     @app.get("/api/joint/response", openapi_extra=joint_params(), responses={422: error_doc},
              tags=["joint model"])
     async def api_response(request: Request) -> Any:
         """The vehicle's sprung-mass response |Hs| (Eq. 6) and jerk gain, with the
         profile's harmonics at the speed and each one's jerk (Eq. 9)."""
-        return await run_in_threadpool(joint_response, items(request))
+        return await work.model(joint_response, items(request))
 
     upload_doc = {
         "requestBody": {"required": True, "content": {"multipart/form-data": {"schema": {
@@ -1265,11 +1317,8 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         (`faults`) of the uploaded files, with decimated plot series (`plots`)."""
         with tempfile.TemporaryDirectory(prefix="jointride-upload-", dir=temp_root) as tmp:
             form = await receive_upload(request, tmp, max_upload_bytes)
-            body, error = await run_in_threadpool(profile_documents, tmp, form,
-                                                  kind="profiles")
-        if error:
-            return JSONResponse({"detail": error, "field": "files", **body}, status_code=422)
-        return body
+            body, error = await work.long(profile_documents_json, tmp, form)
+        return Response(body, status_code=422 if error else 200, media_type="application/json")
 
     report_props: dict[str, Any] = {
         "report": {"type": "string", "enum": ["iri", "faults"], "default": "iri",
@@ -1305,8 +1354,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         tmp = _private_dir()
         try:
             form = await receive_upload(request, tmp, max_upload_bytes)
-            path, media, name = await run_in_threadpool(profile_report, tmp, form, kind,
-                                                        kind="profiles")
+            path, media, name = await work.long(profile_report, tmp, form, kind)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
@@ -1337,14 +1385,11 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
             shutil.rmtree(tmp, ignore_errors=True)
             raise
 
-        def progress(done: int, total: int, stage: str, name: str) -> None:
-            job.state = "running"
-            job.files_done, job.stage, job.file = done, STAGES.get(stage, stage), name
+        job.progress = ProgressFile(os.path.join(tmp, "progress.json"))
 
-        async def work() -> None:
+        async def work_on() -> None:
             try:
-                body, error = await run_in_threadpool(profile_documents, tmp, form, progress,
-                                                      kind="profiles")
+                body, error = await work.long(profile_documents, tmp, form, job.progress)
                 result, status = (({"detail": error, "field": "files", **body}, 422) if error
                                   else (body, 200))
             except OptionError as exc:
@@ -1352,10 +1397,11 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
             except Exception as exc:  # noqa: BLE001 - reported to the job's owner
                 result, status = {"detail": f"{type(exc).__name__}: {exc}", "field": ""}, 500
             finally:
+                job.to_dict(job.progress.read())  # its last stage, before its files go
                 shutil.rmtree(tmp, ignore_errors=True)  # gone before the result is shown
             jobs.finish(job, result, status)
 
-        job.task = asyncio.get_running_loop().create_task(work())
+        job.task = asyncio.get_running_loop().create_task(work_on())
         return JSONResponse({"id": job.id, "url": f"/api/jobs/{job.id}",
                              "files_total": job.files_total}, status_code=202)
 
@@ -1369,7 +1415,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         if job is None:
             raise OptionError(f"job {job_id[:40]!r}: no such job (unknown, or finished more "
                               f"than {JOB_TTL_S / 60:g} min ago)", "id", status=404)
-        return job.to_dict()
+        return job.to_dict(job.progress.read() if job.progress is not None else None)
 
     @app.get("/api/example-profile", tags=["measured profiles"],
              response_class=FileResponse)

@@ -9,12 +9,190 @@
   whose ``Origin`` is another site gets 403 (a cross-site form post); a POST with no
   ``Origin`` (curl, scripts) is accepted.
 * :func:`allowed_hosts` -- the ``Host`` names of ``jointride serve --host``.
+* :func:`header_deadline_protocol` and :class:`BodyDeadlineMiddleware` -- read timeouts: a
+  request's line and headers must arrive within :data:`READ_TIMEOUT_S` of the connection
+  (or of the previous answer), else 408 and the connection is closed; its body must keep
+  up an average of :data:`BODY_MIN_RATE` bytes a second after that grace, else 408.
+  uvicorn's ``timeout_keep_alive`` covers only an idle connection between requests, and
+  ``h11_max_incomplete_event_size`` only the size of the headers, not their pace.
 """
 
 from __future__ import annotations
 
+import json
+import time
 from collections.abc import Iterable
 from typing import Any
+
+#: Seconds a request's line and headers may take to arrive, and the grace of its body. [s]
+READ_TIMEOUT_S = 10.0
+#: Least average pace of a request body after the grace :data:`READ_TIMEOUT_S`: a 500 MB
+#: upload may take 14 h, a body trickled a byte a second is closed after about 10 s. [bytes/s]
+BODY_MIN_RATE = 10_000.0
+
+
+def _one_line(status: int, reason: str, detail: str, field: str) -> bytes:
+    """A complete HTTP/1.1 answer with a one-line JSON body, closing the connection."""
+    body = json.dumps({"detail": detail, "field": field}).encode()
+    return (f"HTTP/1.1 {status} {reason}\r\ncontent-type: application/json\r\n"
+            f"content-length: {len(body)}\r\nconnection: close\r\n\r\n").encode() + body
+
+
+def header_deadline_protocol(timeout: float = READ_TIMEOUT_S) -> type:
+    """uvicorn's h11 protocol with a deadline for each request's line and headers.
+
+    The clock starts when the connection opens and again when an answer has been sent
+    (a keep-alive connection's next request); when the headers are not complete by
+    ``timeout``, the server answers 408 and closes the connection.  Pass the class as
+    ``uvicorn.run(..., http=...)``.
+
+    Parameters
+    ----------
+    timeout : float
+        Seconds the request line and headers may take (> 0). [s]
+
+    Returns
+    -------
+    type
+        A subclass of ``uvicorn.protocols.http.h11_impl.H11Protocol``.
+
+    Raises
+    ------
+    jointride.errors.InputError
+        For a timeout that is not a positive number of seconds.
+    """
+    from uvicorn.protocols.http.h11_impl import H11Protocol
+
+    if not (isinstance(timeout, int | float) and 0 < timeout < 1e6):
+        from ..errors import InputError
+
+        raise InputError(f"timeout={timeout!r}: expected seconds > 0 for the request headers")
+    message = _one_line(408, "Request Timeout", f"request headers not complete within "
+                        f"{timeout:g} s (jointride serve --read-timeout)", "headers")
+
+    class HeaderDeadlineProtocol(H11Protocol):  # type: ignore[misc]
+        """H11Protocol whose requests must send their headers within ``timeout``."""
+
+        header_timeout = float(timeout)
+        _header_timer: Any = None
+        _armed_scope: Any = None
+
+        def _arm(self) -> None:
+            self._disarm()
+            self._armed_scope = self.scope
+            self._header_timer = self.loop.call_later(self.header_timeout, self._expired)
+
+        def _disarm(self) -> None:
+            if self._header_timer is not None:
+                self._header_timer.cancel()
+                self._header_timer = None
+
+        def _expired(self) -> None:
+            self._header_timer = None
+            if not self.transport.is_closing():
+                self.transport.write(message)
+                self.transport.close()
+
+        def connection_made(self, transport: Any) -> None:
+            super().connection_made(transport)
+            self._arm()
+
+        def connection_lost(self, exc: Exception | None) -> None:
+            self._disarm()
+            super().connection_lost(exc)
+
+        def handle_events(self) -> None:
+            super().handle_events()
+            if self.scope is not self._armed_scope:  # a request's headers are in
+                self._disarm()
+
+        def on_response_complete(self) -> None:
+            self._arm()  # before the next request's events are handled (pipelining)
+            super().on_response_complete()
+
+    return HeaderDeadlineProtocol
+
+
+class BodyTimeout(Exception):
+    """A request body that did not keep up the pace of :class:`BodyDeadlineMiddleware`.
+
+    Parameters
+    ----------
+    received : int
+        Bytes received when it was given up. [bytes]
+    """
+
+    def __init__(self, received: int) -> None:
+        super().__init__(received)
+        self.received = received
+
+
+class BodyDeadlineMiddleware:
+    """ASGI middleware: a request body must arrive at a least average pace, else 408.
+
+    The body's deadline is ``start + grace + received / min_rate``: after the grace it
+    must average ``min_rate`` bytes a second.  When a body chunk is late, the app's read
+    is stopped and, if no answer has started, 408 with one line is sent and the
+    connection closed.
+
+    Parameters
+    ----------
+    app : ASGI application
+        The app.
+    grace : float
+        Seconds before the pace counts (:data:`READ_TIMEOUT_S`). [s]
+    min_rate : float
+        Least average pace after the grace (:data:`BODY_MIN_RATE`). [bytes/s]
+    clock : callable, optional
+        Monotonic clock [s] (tests pass their own).
+    """
+
+    def __init__(self, app: Any, grace: float = READ_TIMEOUT_S,
+                 min_rate: float = BODY_MIN_RATE, clock: Any = None) -> None:
+        self.app = app
+        self.grace = float(grace)
+        self.min_rate = float(min_rate)
+        self.clock = clock or time.monotonic
+
+    async def __call__(self, scope: Any, receive: Any, send: Any) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        import asyncio
+
+        start = self.clock()
+        state = {"received": 0, "started": False, "done": False}
+
+        async def timed_receive() -> Any:
+            if state["done"] or state["started"]:  # the body is in: a wait for disconnect
+                return await receive()
+            left = start + self.grace + state["received"] / self.min_rate - self.clock()
+            try:
+                message = await asyncio.wait_for(receive(), timeout=max(left, 0.001))
+            except TimeoutError:
+                raise BodyTimeout(state["received"]) from None
+            state["received"] += len(message.get("body", b""))
+            state["done"] = not message.get("more_body", False)
+            return message
+
+        async def watched_send(message: Any) -> None:
+            if message["type"] == "http.response.start":
+                state["started"] = True
+            await send(message)
+
+        try:
+            await self.app(scope, timed_receive, watched_send)
+        except BodyTimeout as exc:
+            if state["started"]:
+                raise
+            body = json.dumps({"detail": f"request body too slow: {exc.received} bytes in "
+                               f"{self.clock() - start:.0f} s (at least {self.min_rate:g} "
+                               f"bytes/s after {self.grace:g} s)", "field": "body"}).encode()
+            await send({"type": "http.response.start", "status": 408,
+                        "headers": [(b"content-type", b"application/json"),
+                                    (b"content-length", str(len(body)).encode()),
+                                    (b"connection", b"close")]})
+            await send({"type": "http.response.body", "body": body})
 
 #: Content-Security-Policy of every response: scripts from the app's own files only (no
 #: inline script, no inline event handler), no plugins, no framing by another site. The
@@ -186,4 +364,5 @@ class GuardMiddleware:
         await self.app(scope, receive, send_with_headers)
 
 
-__all__ = ["CSP", "GuardMiddleware", "allowed_hosts", "check_sweep_budget"]
+__all__ = ["BODY_MIN_RATE", "CSP", "READ_TIMEOUT_S", "BodyDeadlineMiddleware", "BodyTimeout",
+           "GuardMiddleware", "allowed_hosts", "check_sweep_budget", "header_deadline_protocol"]
