@@ -10,10 +10,10 @@ from typing import Any
 import click
 import numpy as np
 
+from .. import params as schema
 from ..checks import csv_frame
 from ..model import indices
 from ..model.records import (
-    SWEEP_KINDS,
     calibration_record,
     joint_record_of,
     max_fault_record_of,
@@ -22,7 +22,6 @@ from ..model.records import (
     sweep_record_of,
 )
 from .options import (
-    CUSTOM_VEHICLES,
     FAULT,
     IRI,
     IRI_MEASURED,
@@ -32,11 +31,11 @@ from .options import (
     SEED,
     SPEED_RANGE,
     VEHICLES,
-    custom_vehicle_options,
+    click_type,
     emit,
     geometry_options,
     output_options,
-    vehicle_options,
+    schema_options,
 )
 from .reports import (
     _write_reports,
@@ -49,12 +48,7 @@ from .reports import (
 
 
 @click.command("joint", short_help="One case: IRI three ways, jerk intensity and PSI.")
-@geometry_options
-@vehicle_options
-@click.option("--base-road", default=None,
-              help="Add the joints to a base road: an ISO 8608 class (A-H) or an IRI "
-              "(e.g. 1.0m/km); reports the IRI increase and PSI reduction.")
-@click.option("--no-time-domain", is_flag=True, help="Skip the E1926 time-domain simulation.")
+@schema_options(tuple(o for o in schema.JOINT if o is not schema.UNITS_OPTION))
 @click.option("--xlsx", type=click.Path(dir_okay=False), default=None, metavar="FILE",
               callback=_xlsx_path, help="Write the model as a live Excel workbook: input "
               "cells and formulas (Eqs. 3-4, 9, 10, 12, base road, fault sweep).")
@@ -108,19 +102,8 @@ NO_TIME_DOMAIN = ("iri_e1926: not computed (the ASTM E1926 time-domain simulatio
 
 
 @click.command("sweep", short_help="Sweep one parameter: table, CSV and PNG with units.")
-@click.argument("parameter", type=click.Choice(sorted(k.replace("_", "-") for k in SWEEP_KINDS)))
-@click.option("--values", "values_text", required=True,
-              help="Comma-separated values with units, e.g. 0mm,1mm,2mm or 180kPa,240kPa.")
-@geometry_options
-@click.option("--vehicle", type=CUSTOM_VEHICLES, default="golden-car", show_default=True,
-              help="Vehicle for jerk and PSI (IRI: Golden Car; custom: --k1 ...).")
-@custom_vehicle_options
-@click.option("--speed", type=SPEED_RANGE, default="80km/h", show_default=True,
-              help="Speed for jerk and PSI (IRI: 80 km/h).")
-@click.option("--base-road", default="1.0m/km", show_default=True, metavar="CLASS|IRI",
-              help="ISO 8608 class (A-H) or IRI of the road the joints are added to.")
-@click.option("--time-domain", is_flag=True,
-              help="Also run the E1926 simulation per row (column iri_e1926).")
+@click.argument("parameter", type=click_type(schema.SWEEP_PARAMETER.type))
+@schema_options(schema.SWEEP)
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False), default=None,
               callback=_output_path(".csv"),
               help="Write the table as CSV (SI units in column names).")
@@ -178,19 +161,7 @@ def sweep_command(parameter: str, values_text: str, base_road: str, time_domain:
 
 
 @click.command("max-fault", short_help="QC/QA inverse: the largest fault that meets a target.")
-@click.option("--target", type=click.Choice(["iri_increase", "iri_total", "psi_total",
-                                              "psi_reduction"]), required=True,
-              help="Index to keep within the limit.")
-@click.option("--limit", "limit_text", required=True, metavar="IRI|PSI",
-              help="Limit: an IRI with units (e.g. 0.5m/km, 30in/mi) or a PSI value.")
-@geometry_options
-@click.option("--vehicle", type=CUSTOM_VEHICLES, default="golden-car", show_default=True,
-              help="Vehicle for jerk and PSI (IRI: Golden Car; custom: --k1 ...).")
-@custom_vehicle_options
-@click.option("--speed", type=SPEED_RANGE, default="80km/h", show_default=True,
-              help="Speed for jerk and PSI (IRI: 80 km/h).")
-@click.option("--base-road", default="1.0m/km", show_default=True, metavar="CLASS|IRI",
-              help="ISO 8608 class (A-H) or IRI of the road the joints are on.")
+@schema_options(tuple(o for o in schema.MAX_FAULT if o is not schema.UNITS_OPTION))
 @output_options
 def max_fault_command(target: str, limit_text: str, vehicle: str, speed: float, base_road: str,
                       as_json: bool, system: str, **kw: Any) -> None:

@@ -18,15 +18,14 @@ in and in/mi; input values always carry their own unit (``100m``, ``0.1mi``,
 from __future__ import annotations
 
 import functools
-import math
 import os
 from pathlib import Path
 from typing import Any
 
 import click
 
+from .. import params as schema
 from ..batch import EXIT_STATUS_HELP
-from ..checks import RANGES
 from ..errors import InputError
 from ..jobs import (
     _LAYOUT_OPTIONS,
@@ -38,16 +37,12 @@ from ..jobs import (
     file_units,
     record_job,
 )
-from .options import Quantity, QuantityList
+from .options import click_check, click_option, schema_options
 from .reports import report_options
 
-
-def _positive_callback(ctx: Any, param: Any, value: Any) -> Any:
-    if value is not None and not (value > 0 and math.isfinite(value)):
-        unit = getattr(param.type, "kind", "") if param is not None else ""
-        si = {"length": " m", "speed": " m/s", "roughness": " m/km"}.get(unit, "")
-        raise click.BadParameter(f"{value!r}{si}: expected a value > 0", ctx=ctx, param=param)
-    return value
+#: click callbacks: a value > 0, >= 0 (:func:`jointride.params.positive`, ``non_negative``).
+_positive_callback = click_check(schema.positive)
+_non_negative_callback = click_check(schema.non_negative)
 
 
 def _writable(ctx: Any, param: Any, value: Any) -> Any:
@@ -60,16 +55,7 @@ def _writable(ctx: Any, param: Any, value: Any) -> Any:
     return value
 
 
-def _non_negative_callback(ctx: Any, param: Any, value: Any) -> Any:
-    if value is not None and not (value >= 0 and math.isfinite(value)):
-        raise click.BadParameter(f"{value!r}: expected a value >= 0", ctx=ctx, param=param)
-    return value
-
-
 # --------------------------------------------------------------------------- iri
-
-
-LENGTH_UNIT = click.Choice(["m", "mm", "cm", "km", "in", "ft", "mi"], case_sensitive=False)
 
 
 def _file_units(elevation_unit: str | None, distance_unit: str | None,
@@ -86,39 +72,6 @@ def _file_units(elevation_unit: str | None, distance_unit: str | None,
 
 
 _LAYOUT_KEY = "jointride.file_layout"
-
-
-def _column(value: str) -> str | int:
-    """A column given on the command line: a 0-based index if all digits, else a name."""
-    text = value.strip()
-    return int(text) if text.isdigit() else text
-
-
-def _distance_column(ctx: Any, param: Any, value: Any) -> Any:
-    return None if value is None else _column(value)
-
-
-def _columns(ctx: Any, param: Any, value: Any) -> Any:
-    if value is None:
-        return None
-    items = [v for v in (t.strip() for t in value.split(",")) if v]
-    if not items:
-        raise click.BadParameter(f"{value!r}: expected column names or 0-based indices, "
-                                 "comma-separated", ctx=ctx, param=param)
-    return [_column(v) for v in items]
-
-
-_DELIMITERS = {"tab": "\t", "\\t": "\t", "comma": ",", "semicolon": ";", "pipe": "|"}
-
-
-def _delimiter(ctx: Any, param: Any, value: Any) -> Any:
-    if value is None:
-        return None
-    sep = _DELIMITERS.get(value.lower(), value)
-    if len(sep) != 1 or sep in "\r\n\"'0123456789.-+eE":
-        raise click.BadParameter(f"{value!r}: expected one character, or tab, comma, "
-                                 "semicolon, pipe", ctx=ctx, param=param)
-    return sep
 
 
 def _unit_notes(profile: Any) -> None:
@@ -152,39 +105,13 @@ def file_options(channel_help: str, csv_help: str, units_help: str, plot_help: s
             click.get_current_context().meta[_LAYOUT_KEY] = layout
             return func(*args, **kwargs)
 
+        *reading, units = schema.file_options(channel_help, units_help)
         opts = [
-            click.option("--channel", "channels", multiple=True, metavar="NAME",
-                         help=channel_help),
-            click.option("--elevation-unit", type=LENGTH_UNIT, default=None,
-                         help="Unit of the file's elevations (m, mm, in, ft, ...) [default: "
-                         "from the file or its column names, else m]."),
-            click.option("--distance-unit", type=LENGTH_UNIT, default=None,
-                         help="Unit of the file's distances [default: as for elevations]."),
-            click.option("--spacing", type=Quantity("length", limits=RANGES["spacing"]),
-                         default=None, callback=_positive_callback,
-                         help="CSV/text without distances: sample interval with unit, e.g. "
-                         "25mm or 0.082ft."),
-            click.option("--distance-column", default=None, metavar="NAME|INDEX",
-                         callback=_distance_column,
-                         help="CSV/text: column of distances, by name or 0-based index "
-                         "[default: a column named distance/station/...; in a file without "
-                         "header row, the first column if it increases]."),
-            click.option("--columns", default=None, metavar="A,B,...", callback=_columns,
-                         help="CSV/text: elevation columns, by name or 0-based index, "
-                         "comma-separated [default: all but distance]."),
-            click.option("--delimiter", default=None, callback=_delimiter,
-                         help="CSV/text: field separator (one character, or tab, comma, "
-                         "semicolon, pipe) [default: , ; or tab if the first row has one, else "
-                         "whitespace]."),
-            click.option("--resample", type=Quantity("length", limits=RANGES["spacing"]),
-                         default=None, callback=_positive_callback,
-                         help="CSV/text with irregularly spaced stations: resample them to this "
-                         "interval by linear interpolation, e.g. 0.25m [default: refuse them]."),
+            *(click_option(o) for o in reading),
             click.option("--json", "as_json", is_flag=True, help="Print the results as JSON."),
             click.option("--csv", "csv_out", type=click.Path(dir_okay=False), default=None,
                          callback=_writable, help=csv_help),
-            click.option("--units", type=click.Choice(["si", "us"]), default="si",
-                         show_default=True, help=units_help),
+            click_option(units),
             click.option("--plot", "plot_dir", type=click.Path(file_okay=False), default=None,
                          help=plot_help),
         ]
@@ -509,52 +436,9 @@ def _run_job(
 
 @click.command("iri", epilog=EXIT_STATUS_HELP)
 @click.argument("files", nargs=-1, required=True, type=click.Path())
-@click.option(
-    "--segment-length",
-    type=Quantity("length", limits=RANGES["segment_length"]),
-    default=None,
-    callback=_positive_callback,
-    help="Fixed-interval segment length with unit, e.g. 100m or 0.1mi "
-    "[default: 100m, or 0.1mi with --units us].",
-)
+@schema_options(schema.IRI_FIRST)
 @file_options(*IRI_HELP)
-@click.option(
-    "--continuous-window",
-    type=Quantity("length", limits=RANGES["continuous_window"]),
-    default="7.62m",
-    show_default=True,
-    callback=_positive_callback,
-    help="Continuous-IRI window (25 ft = 7.62 m, FHWA localized roughness).",
-)
-@click.option(
-    "--threshold",
-    type=Quantity("roughness", limits=RANGES["iri"]),
-    default=None,
-    callback=_non_negative_callback,
-    help="Localized-roughness threshold on the continuous IRI, e.g. 2.5m/km or 160in/mi.",
-)
-@click.option(
-    "--fill",
-    type=click.Choice(["none", "linear"]),
-    default="none",
-    show_default=True,
-    help="Dropouts (NaN): none = segments touched are invalid; linear = interpolate.",
-)
-@click.option(
-    "--psi/--no-psi",
-    "with_psi",
-    default=True,
-    show_default=True,
-    help="PSI from sprung-mass jerk (Liu & Wang Eqs. 8, 10).",
-)
-@click.option(
-    "--psi-speed",
-    type=Quantity("speed", limits=RANGES["speed"]),
-    default="80km/h",
-    show_default=True,
-    callback=_positive_callback,
-    help="Speed of the jerk simulation.",
-)
+@schema_options(schema.IRI_LAST)
 @batch_options
 @report_options()
 def iri_command(
@@ -610,71 +494,9 @@ def _dataset_csv(csv_out: str, dataset: str) -> str:
 
 @click.command("faults", epilog=EXIT_STATUS_HELP)
 @click.argument("files", nargs=-1, required=True, type=click.Path())
-@click.option(
-    "--slab-length",
-    type=Quantity("length", limits=RANGES["slab_length"]),
-    default=None,
-    callback=_positive_callback,
-    help="Slab (joint spacing) length with unit, e.g. 4.5m or 15ft [default: estimated].",
-)
+@schema_options(schema.FAULTS_FIRST)
 @file_options(*FAULTS_HELP)
-@click.option(
-    "--model/--no-model",
-    default=True,
-    show_default=True,
-    help="Also give the IRI and PSI the faults explain and those after smoothing the joints.",
-)
-@click.option(
-    "--contact-length",
-    type=Quantity("length", limits=RANGES["contact_length"]),
-    default=None,
-    callback=_positive_callback,
-    help="Tire contact length for the joint model and the jerk [default 114 mm].",
-)
-@click.option(
-    "--section-length",
-    type=Quantity("length", limits=RANGES["segment_length"]),
-    default=None,
-    callback=_positive_callback,
-    help="Also report faulting and IRI per section of this length, e.g. 0.1mi (the HPMS "
-    "section), rated Good/Fair/Poor by 23 CFR 490.313; with --csv the sections go to "
-    "CSV_sections.csv beside it.",
-)
-@click.option(
-    "--assume-jointed",
-    is_flag=True,
-    default=False,
-    help="List joints without first deciding whether the profile is a jointed pavement.",
-)
-@click.option(
-    "--pattern",
-    type=QuantityList("length", limits=RANGES["slab_length"]),
-    default=None,
-    help="Repeating slab lengths in order, with units, e.g. 12ft,13ft,19ft,18ft: detection is "
-    "constrained to that layout [default: found from the data, uniform or a pattern].",
-)
-@click.option(
-    "--cracks/--no-cracks",
-    default=True,
-    show_default=True,
-    help="Also measure faulted transverse cracks between the joints (flag 'crack'; with two "
-    "wheel paths only cracks that step in both).",
-)
-@click.option(
-    "--section-faults",
-    type=click.Choice(["joints+cracks", "joints"]),
-    default="joints+cracks",
-    show_default=True,
-    help="What the 23 CFR 490 section faulting averages: joints and faulted cracks (as "
-    "AASHTO R 36 measures faulting 'across a transverse joint or crack'), or joints only.",
-)
-@click.option(
-    "--pair/--no-pair",
-    default=True,
-    show_default=True,
-    help="Pair the joints of the two wheel paths (skew; joints one path misses measured at "
-    "the other's position).",
-)
+@schema_options(schema.FAULTS_LAST)
 @batch_options
 @report_options()
 def faults_command(

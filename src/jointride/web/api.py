@@ -13,13 +13,14 @@ The API is the contract the pages use:
   ``jointride iri``/``faults``) returns the documents of ``jointride iri --json``
   and ``jointride faults --json`` and decimated series for the plots.
 
-Query values are parsed by the commands' own click option types, so an invalid
-value gets HTTP 422 with the command line's one-line message (``detail``) and the
-option it names (``field``).  Uploads are refused with 413 above the size limit,
-from the ``Content-Length`` header before any byte is read and by counting the
-bytes as they are streamed to disk; each request's files live in a private
-temporary directory, under names of the server's choosing, deleted after the
-request.  CPU work runs in the thread pool; nothing mutable is shared between
+Query values are read with the commands' own option schema (:mod:`jointride.params`,
+:mod:`jointride.web.params`), so an invalid value gets HTTP 422 with the command line's
+one-line message (``detail``) and the option it names (``field``).  Uploads are refused
+with 413 above the size limit, from the ``Content-Length`` header before any byte is
+read and by counting the bytes as they are streamed to disk; each request's files live
+in a private temporary directory, under names of the server's choosing, deleted after
+the request.  Model cases run in the server's threads, sweeps, uploads and reports in
+worker processes (:mod:`jointride.web.work`); nothing mutable is shared between
 requests.
 """
 
@@ -30,15 +31,17 @@ import os
 import re
 import shutil
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib.resources import files
 from typing import Any
 
-import click
 import numpy as np
 
+from .. import params as schema
 from ..errors import InputError
+from .params import OptionError, field_of, openapi_parameters, parse, refuse
+from .params import run as _run
 
 #: Default upload limit: 500 MB (the ``--max-upload`` default of ``jointride serve``). [bytes]
 DEFAULT_MAX_UPLOAD = 500 * 10**6
@@ -52,181 +55,6 @@ PLOT_BUCKETS = 2000
 RESPONSE_HZ = (0.1, 100.0)
 #: File name suffixes kept on the stored upload (the readers look at the content).
 _SUFFIXES = (".erd", ".pro", ".csv", ".txt", ".dat", ".tsv")
-
-#: Options that write files, pick workers or print text: not available over HTTP.
-REFUSED = ("json", "help", "version", "csv", "plot", "parquet", "resume", "workers",
-           "scheduler", "quiet", "xlsx", "pdf")  # reports: POST /api/reports/{kind}
-
-_FIELD = re.compile(r"'--([a-z0-9-]+)'|^--([a-z0-9-]+)")
-
-
-class OptionError(Exception):
-    """A bad request value: the CLI's one-line ``message`` and the ``field`` it names.
-
-    Parameters
-    ----------
-    message : str
-        The message ``jointride`` prints after ``jointride: error:``.
-    field : str
-        The option (query or form name, ``fault``; ``files`` for an upload).
-    status : int
-        HTTP status (422 for a bad value, 413 for an upload above the limit).
-    """
-
-    def __init__(self, message: str, field: str = "", status: int = 422) -> None:
-        super().__init__(message)
-        self.message = message
-        self.field = field or field_of(message)
-        self.status = status
-
-    def __reduce__(self) -> Any:  # raised in a worker process, re-raised in the server
-        return (OptionError, (self.message, self.field, self.status))
-
-
-def field_of(message: str) -> str:
-    """The option a CLI message names, as a query name: ``--slab-length`` -> ``slab_length``.
-
-    Parameters
-    ----------
-    message : str
-        A one-line message of the command line.
-
-    Returns
-    -------
-    str
-        The option's name with underscores, ``""`` if the message names none.
-
-    Examples
-    --------
-    >>> field_of("Invalid value for '--fault': '40mm' (40 mm): expected ...")
-    'fault'
-    >>> field_of("--contact-length: give either a contact length or ...")
-    'contact_length'
-    """
-    m = _FIELD.search(message)
-    return (m.group(1) or m.group(2)).replace("-", "_") if m else ""
-
-
-def _option(command: click.Command, name: str) -> click.Option | None:
-    flag = "--" + name.replace("_", "-")
-    for p in command.params:
-        if isinstance(p, click.Option) and (flag in p.opts or flag in p.secondary_opts):
-            return p
-    return None
-
-
-_TRUE = ("", "true", "1", "on", "yes")
-_FALSE = ("false", "0", "off", "no")
-
-
-def option_args(command: click.Command, items: Iterable[tuple[str, str]]) -> list[str]:
-    """Command-line arguments of ``command`` from request names and values.
-
-    Parameters
-    ----------
-    command : click.Command
-        The command whose options the names are.
-    items : iterable of (str, str)
-        Query or form items, names with ``_`` or ``-`` (``slab_length=4.5m``);
-        a flag takes ``true``/``false`` (``no_time_domain=true``, ``psi=false``).
-
-    Returns
-    -------
-    list of str
-        ``["--slab-length=4.5m", "--no-time-domain", ...]``.
-
-    Raises
-    ------
-    OptionError
-        For an option that writes files or picks workers, or a flag that is not
-        true or false.  Unknown names are left to click (its "No such option").
-
-    Examples
-    --------
-    >>> from jointride.cli.model import joint_command
-    >>> option_args(joint_command, [("fault", "3mm"), ("no_time_domain", "true")])
-    ['--fault=3mm', '--no-time-domain']
-    """
-    args: list[str] = []
-    for name, value in items:
-        key = name.replace("-", "_")
-        if key in REFUSED:
-            raise OptionError(f"--{name.replace('_', '-')}: not an option of the web API "
-                              "(it answers in JSON and writes no files)", key)
-        opt = _option(command, key)
-        flag = "--" + key.replace("_", "-")
-        if opt is not None and opt.is_flag:
-            v = value.strip().lower()
-            if v not in _TRUE + _FALSE:
-                raise OptionError(f"{flag}={value!r}: expected true or false", key)
-            if flag in opt.secondary_opts:  # --no-psi given by name
-                args.append(flag if v in _TRUE else opt.opts[0])
-            elif v in _TRUE:
-                args.append(flag)
-            elif opt.secondary_opts:
-                args.append(opt.secondary_opts[0])
-        else:
-            args.append(f"{flag}={value}")
-    return args
-
-
-def parse_options(command: click.Command, args: list[str]) -> dict[str, Any]:
-    """Parse arguments with the command's own click types and callbacks.
-
-    Parameters
-    ----------
-    command : click.Command
-        The ``jointride`` command.
-    args : list of str
-        Its arguments (:func:`option_args`).
-
-    Returns
-    -------
-    dict
-        The parsed options (SI values), as the command's function receives them.
-
-    Raises
-    ------
-    OptionError
-        With the command line's one-line message for a bad value.
-
-    Examples
-    --------
-    >>> from jointride.cli.model import joint_command
-    >>> parse_options(joint_command, ["--fault=3mm"])["fault"]
-    0.003
-    >>> parse_options(joint_command, ["--fault=3"])
-    Traceback (most recent call last):
-    ...
-    jointride.web.api.OptionError: Invalid value for '--fault': '3': no unit ...
-    """
-    try:
-        ctx = command.make_context(command.name or "", list(args), resilient_parsing=False)
-    except click.NoSuchOption as exc:
-        raise OptionError(exc.format_message(), exc.option_name.lstrip("-")
-                          .replace("-", "_")) from None
-    except click.BadParameter as exc:
-        name = exc.param.name if exc.param is not None and exc.param.name else ""
-        raise OptionError(exc.format_message(), name or "") from None
-    except click.ClickException as exc:
-        raise OptionError(exc.format_message()) from None
-    except (click.exceptions.Exit, click.exceptions.Abort):  # --help, --version: no page here
-        raise OptionError("--help/--version: not options of the web API (the options are "
-                          "listed at /docs)", "help") from None
-    return dict(ctx.params)
-
-
-def _run(func: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
-    """Call a library record function; its InputError is the CLI's one line (``as_option``)."""
-    from ..errors import as_option
-
-    try:
-        return func(*args, **kwargs)
-    except click.ClickException as exc:
-        raise OptionError(exc.format_message()) from None
-    except InputError as exc:
-        raise OptionError(as_option(str(exc))) from None
-
 
 def _without(params: dict[str, Any], *names: str) -> dict[str, Any]:
     return {k: v for k, v in params.items() if k not in names}
@@ -254,11 +82,10 @@ def joint_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> doc["fault_mm"], doc["units"]["iri_exact_m_per_km"]
     (3.0, 'm/km')
     """
-    from ..cli.model import joint_command  # the option schema (click types and ranges)
     from ..model.records import joint_record_of
 
-    p = parse_options(joint_command, option_args(joint_command, items))
-    record = _run(joint_record_of, _without(p, "as_json", "system", "xlsx"))
+    p = parse(schema.JOINT, items)
+    record = _run(joint_record_of, _without(p, "system"))
     return record.document(p["system"])
 
 
@@ -282,11 +109,10 @@ def max_fault_document(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> doc["status"], doc["units"]["max_fault_mm"]
     ('ok', 'mm')
     """
-    from ..cli.model import max_fault_command  # the option schema (click types and ranges)
     from ..model.records import max_fault_record_of
 
-    p = parse_options(max_fault_command, option_args(max_fault_command, items))
-    record = _run(max_fault_record_of, _without(p, "as_json", "system"))
+    p = parse(schema.MAX_FAULT, items)
+    record = _run(max_fault_record_of, _without(p, "system"))
     return record.document(p["system"])
 
 
@@ -310,7 +136,6 @@ def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
     >>> [r["fault_mm"] for r in doc["rows"]]
     [0.0, 2.0]
     """
-    from ..cli.model import sweep_command  # the option schema (click types and ranges)
     from ..model.records import sweep_record_of
 
     rest = [(k, v) for k, v in items if k != "parameter"]
@@ -318,25 +143,32 @@ def sweep_document_of(items: list[tuple[str, str]]) -> dict[str, Any]:
     if len(parameter) != 1:
         raise OptionError("parameter: give one swept parameter, e.g. parameter=fault",
                           "parameter")
-    # after the options and a "--": a value such as "--help" or "--time-domain" is the
-    # parameter's (refused by its choices), never an option
-    p = parse_options(sweep_command, [*option_args(sweep_command, rest), "--", *parameter])
+    p = parse((*schema.SWEEP, schema.UNITS_OPTION), rest)
+    # a value such as "--help" or "--time-domain" is the parameter's (refused by its
+    # choices), never an option
+    p["parameter"] = _sweep_parameter(parameter[0])
     from .security import check_sweep_budget
 
     _run(check_sweep_budget, p["parameter"], p)  # the CPU budget, before anything runs
-    rec = _run(sweep_record_of, _without(p, "as_json", "system", "csv_path", "plot_path", "xlsx",
-                                         "pdf"))
+    rec = _run(sweep_record_of, _without(p, "system"))
     return rec.to_dict(p["system"])
+
+
+def _sweep_parameter(value: str) -> str:
+    """The swept parameter (``fault``), with the command line's message for another word."""
+    opt = schema.SWEEP_PARAMETER
+    try:
+        return str(opt.convert(value))
+    except InputError as exc:
+        raise OptionError(schema.invalid(opt, str(exc)), "parameter") from None
 
 
 def _joint_inputs(items: list[tuple[str, str]]) -> tuple[Any, dict[str, Any]]:
     """JointGeometry and vehicle keywords from ``jointride joint``'s options."""
-    from ..cli.model import joint_command  # the option schema (click types and ranges)
     from ..model.records import joint_inputs_of
 
-    p = parse_options(joint_command, option_args(joint_command, items))
-    return _run(joint_inputs_of, _without(p, "as_json", "system", "base_road",
-                                          "no_time_domain"))
+    p = parse(schema.JOINT, items)
+    return _run(joint_inputs_of, _without(p, "system", "base_road", "no_time_domain"))
 
 
 def joint_shape(items: list[tuple[str, str]], periods: int = 2) -> dict[str, Any]:
@@ -677,23 +509,23 @@ def _plot_series(path: str, file_units: dict[str, Any], channels: tuple[str, ...
     return out
 
 
-def _split_fields(fields: list[tuple[str, str]]) -> tuple[list[str], list[str]]:
-    """The form's options as arguments of ``iri`` and of ``faults`` (each takes its own)."""
-    from ..cli.profiles import faults_command, iri_command
-
+def _split_fields(fields: list[tuple[str, str]]
+                  ) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """The form's options as items of ``iri`` and of ``faults`` (each takes its own)."""
     iri_items, faults_items = [], []
     for name, value in fields:
+        refuse(name)
         key = name.replace("-", "_")
-        in_iri = _option(iri_command, key) is not None
-        in_faults = _option(faults_command, key) is not None
-        if not (in_iri or in_faults) and key not in REFUSED:
+        in_iri = schema.find(schema.IRI, key) is not None
+        in_faults = schema.find(schema.FAULTS, key) is not None
+        if not (in_iri or in_faults):
             raise OptionError(f"No such option: --{key.replace('_', '-')} (the options of "
                               "jointride iri and jointride faults)", key)
-        if in_iri or key in REFUSED:
+        if in_iri:
             iri_items.append((name, value))
         if in_faults:
             faults_items.append((name, value))
-    return option_args(iri_command, iri_items), option_args(faults_command, faults_items)
+    return iri_items, faults_items
 
 
 #: Stages of one file in an upload, as :class:`Job` reports them.
@@ -702,13 +534,13 @@ STAGES = {"iri": "computing IRI", "faults": "detecting joints", "plots": "prepar
 
 
 def _jobs_of(directory: str, form: UploadForm) -> dict[str, Any]:
-    """The per-file jobs of ``iri`` and ``faults`` for the form's options (parsed by click)."""
-    from ..cli.profiles import faults_command, iri_command  # the option schemas
+    """The per-file jobs of ``iri`` and ``faults`` for the form's options (their schemas)."""
     from ..jobs import record_job
 
-    iri_args, faults_args = _split_fields(form.fields)
-    ip = parse_options(iri_command, ["upload", *iri_args])
-    fp = parse_options(faults_command, ["upload", *faults_args])
+    iri_items, faults_items = _split_fields(form.fields)
+    ip = parse(schema.IRI, iri_items)
+    fp = parse(schema.FAULTS, faults_items)
+    fp["section_cracks"] = fp["section_faults"] == "joints+cracks"  # as jointride faults
     shown = tuple((u.stored, u.name) for u in form.uploads)
     return {c: dataclasses.replace(_run(record_job, c, p, cwd=directory, tables=True),
                                    shown=shown)
@@ -1039,7 +871,7 @@ class JobStore:
     >>> store.new(1)
     Traceback (most recent call last):
     ...
-    jointride.web.api.OptionError: too many uploads being processed (1, 1 at most); try ...
+    jointride.web.params.OptionError: too many uploads being processed (1, 1 at most); try ...
     """
 
     def __init__(self, max_jobs: int = MAX_JOBS, ttl: float = JOB_TTL_S,
@@ -1137,24 +969,6 @@ class JobStore:
             return len(self._jobs)
 
 
-def _openapi_parameters(command: click.Command, skip: tuple[str, ...] = ()) -> list[dict]:
-    """OpenAPI query parameters of a command's options: name, help, default."""
-    params = []
-    for p in command.params:
-        if not isinstance(p, click.Option) or p.name in REFUSED + ("as_json",) + skip:
-            continue
-        name = p.opts[0].lstrip("-").replace("-", "_") if p.name != "system" else "units"
-        default = p.default if isinstance(p.default, str | int | float | bool) else None
-        schema: dict[str, Any] = {"type": "boolean" if p.is_flag else "string"}
-        if isinstance(p.type, click.Choice):
-            schema["enum"] = list(p.type.choices)
-        if default is not None:
-            schema["default"] = default
-        params.append({"name": name, "in": "query", "required": bool(p.required),
-                       "description": p.help or "", "schema": schema})
-    return params
-
-
 def _static_dir() -> str:
     return str(files("jointride") / "web" / "static")
 
@@ -1210,7 +1024,6 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     from fastapi.responses import FileResponse, JSONResponse, RedirectResponse, Response
     from fastapi.staticfiles import StaticFiles
 
-    from ..cli.model import joint_command, max_fault_command, sweep_command
     from .work import ProgressFile, WorkPools, default_processes, json_body
 
     # quick model cases run in the server's threads (one per core); sweeps, uploads and
@@ -1230,6 +1043,9 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
     async def lifespan(_: Any) -> Any:
         work.warm()  # the worker processes start with the server, not with its first sweep
         yield
+        from .work import close_pools
+
+        close_pools()
 
     app = FastAPI(docs_url=None, redoc_url=None,  # their pages load scripts from a CDN
                   lifespan=lifespan,
@@ -1256,7 +1072,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         return list(request.query_params.multi_items())
 
     def joint_params(skip: tuple[str, ...] = ()) -> dict[str, Any]:
-        return {"parameters": _openapi_parameters(joint_command, skip)}
+        return {"parameters": openapi_parameters(schema.JOINT, skip)}
 
     @app.get("/api/joint", openapi_extra=joint_params(), responses={422: error_doc},
              tags=["joint model"])
@@ -1265,8 +1081,8 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
         sigma_J (Eq. 9), PSI (Eq. 10) and, with `base_road`, the IRI increase and PSI loss."""
         return await work.model(joint_document, items(request))
 
-    @app.get("/api/max-fault", openapi_extra={"parameters": _openapi_parameters(
-        max_fault_command)}, responses={422: error_doc}, tags=["joint model"])
+    @app.get("/api/max-fault", openapi_extra={"parameters": openapi_parameters(
+        schema.MAX_FAULT)}, responses={422: error_doc}, tags=["joint model"])
     async def api_max_fault(request: Request) -> Any:
         """The document of `jointride max-fault --json`: the largest fault that keeps
         `target` within `limit` (the QC/QA inverse)."""
@@ -1274,7 +1090,7 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
 
     sweep_params = [{"name": "parameter", "in": "query", "required": True,
                      "description": "The swept parameter.", "schema": {"type": "string"}},
-                    *_openapi_parameters(sweep_command, ("csv_path", "plot_path"))]
+                    *openapi_parameters((*schema.SWEEP, schema.UNITS_OPTION))]
 
     @app.get("/api/sweep", openapi_extra={"parameters": sweep_params},
              responses={422: error_doc}, tags=["joint model"])
@@ -1451,14 +1267,11 @@ def create_app(max_upload_bytes: int = DEFAULT_MAX_UPLOAD, temp_root: str | None
 
 
 def _profile_params(command: str) -> list[dict]:
-    from ..cli.profiles import faults_command, iri_command
-
-    cmd = iri_command if command == "iri" else faults_command
-    return _openapi_parameters(cmd)
+    return openapi_parameters(schema.IRI if command == "iri" else schema.FAULTS)
 
 
 __all__ = ["DEFAULT_MAX_UPLOAD", "JOB_TTL_S", "MAX_JOBS", "REPORT_KINDS", "STAGES", "Job",
            "JobStore", "OptionError", "profile_report", "Upload", "UploadForm", "create_app",
            "display_name", "field_of", "joint_document", "joint_response", "joint_shape",
-           "max_fault_document", "option_args", "parse_options", "profile_documents",
+           "max_fault_document", "profile_documents", "profile_documents_json",
            "receive_upload", "sweep_document_of"]

@@ -96,8 +96,51 @@ def process_pool(processes: int) -> Any:
             ctx = multiprocessing.get_context(method)
             if method == "forkserver":
                 ctx.set_forkserver_preload(list(PRELOAD))  # not the server's __main__
-            pool = _pools[processes] = ProcessPoolExecutor(processes, mp_context=ctx)
+            if not _pools:
+                import atexit
+
+                atexit.register(close_pools)  # before the interpreter tears modules down
+            pool = _pools[processes] = ProcessPoolExecutor(
+                processes, mp_context=ctx, initializer=_watch_server, initargs=(os.getpid(),))
         return pool
+
+
+def close_pools() -> None:
+    """Stop the worker processes, after the work they have begun (the server's shutdown).
+
+    uvicorn ends on SIGTERM by raising the signal again once it has shut down, so the
+    interpreter's exit hooks, which would stop the workers, do not run.
+
+    Returns
+    -------
+    None
+    """
+    with _pools_lock:
+        pools = list(_pools.values())
+        _pools.clear()
+    for pool in pools:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _watch_server(server_pid: int) -> None:
+    """In a new worker process: exit when the server process is gone (killed, crashed).
+
+    A worker holds its own task pipe open, so it would not notice; it checks every 2 s.
+    """
+
+    def watch() -> None:
+        import time
+
+        while True:
+            time.sleep(2.0)
+            try:
+                os.kill(server_pid, 0)
+            except ProcessLookupError:
+                os._exit(0)
+            except PermissionError:  # pragma: no cover - the pid was reused by another user
+                os._exit(0)
+
+    threading.Thread(target=watch, name="jointride-watch-server", daemon=True).start()
 
 
 def _drop_pool(processes: int, pool: Any) -> None:
@@ -171,7 +214,7 @@ class ProgressFile:
         self.path = path
 
     def __call__(self, done: int, total: int, stage: str, name: str) -> None:
-        """Record the stage now running (``progress`` of :func:`jointride.web.api.profile_documents`).
+        """Record the stage now running (``progress`` of ``profile_documents``).
 
         Parameters
         ----------
@@ -322,5 +365,5 @@ class WorkPools:
                               "answer was ready; try again", "", status=503) from None
 
 
-__all__ = ["PRELOAD", "START_METHOD", "ProgressFile", "WorkPools", "cores", "default_processes",
-           "json_body", "json_bytes", "process_pool"]
+__all__ = ["PRELOAD", "START_METHOD", "ProgressFile", "WorkPools", "close_pools", "cores",
+           "default_processes", "json_body", "json_bytes", "process_pool"]
