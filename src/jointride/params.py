@@ -588,6 +588,39 @@ def invalid(option: Option, message: str) -> str:
     return f"Invalid value for '{option.opt}': {message}"
 
 
+def no_such_option(flag: str, options: Iterable[Option]) -> str:
+    """The command line's line for an unknown option, with the close matches click offers.
+
+    Parameters
+    ----------
+    flag : str
+        The option given (``--slab-lenght``).
+    options : iterable of Option
+        The command's options.
+
+    Returns
+    -------
+    str
+        ``No such option '--x'.``, then ``Did you mean '--y'?`` or ``(Did you mean one
+        of: ...?)`` (:func:`difflib.get_close_matches`, as ``click.NoSuchOption``).
+
+    Examples
+    --------
+    >>> no_such_option("--slab-lenght", JOINT)
+    "No such option '--slab-lenght'. (Did you mean one of: '--contact-length', '--slab-length'?)"
+    """
+    from difflib import get_close_matches
+
+    flags = [f for o in options for f in (o.opt, o.secondary) if f.startswith("--")]
+    close = sorted(get_close_matches(flag, flags))
+    text = f"No such option '{flag}'."
+    if len(close) == 1:
+        return f"{text} Did you mean {close[0]!r}?"
+    if close:
+        return f"{text} (Did you mean one of: {', '.join(repr(c) for c in close)}?)"
+    return text
+
+
 LENGTH_UNITS = Choice(["m", "mm", "cm", "km", "in", "ft", "mi"], case_sensitive=False)
 #: ``--vehicle`` of joint, sweep and max-fault: a preset or ``custom`` (--k1 ... --ct).
 VEHICLES = Choice(sorted(PRESETS))
@@ -847,4 +880,4 @@ __all__ = ["COMMANDS", "CUSTOM_VEHICLE", "CUSTOM_VEHICLES", "DELIMITERS", "FAULT
            "IRI", "JOINT", "LENGTH_UNITS", "MAX_FAULT", "SWEEP", "SWEEP_PARAMETER", "VEHICLE",
            "VEHICLES", "Choice", "Count", "Number", "Option", "Quantity", "QuantityList",
            "Text", "column", "columns", "delimiter", "distance_column", "file_options", "find",
-           "invalid", "non_negative", "positive"]
+           "invalid", "no_such_option", "non_negative", "positive"]

@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 from ..errors import InputError, as_option
-from ..params import Option, find, invalid
+from ..params import Option, find, invalid, no_such_option
 
 #: Options that write files, pick workers or print text: not available over HTTP.
 REFUSED = ("json", "help", "version", "csv", "plot", "parquet", "resume", "workers",
@@ -110,8 +110,8 @@ def parse(options: Iterable[Option], items: Iterable[tuple[str, str]],
     items : iterable of (str, str)
         Query or form items, names with ``_`` or ``-``.
     unknown : callable, optional
-        The message for a name that is no option [default: click's
-        ``No such option '--x'.``].
+        The message for a name that is no option [default: click's,
+        :func:`jointride.params.no_such_option`].
 
     Returns
     -------
@@ -142,7 +142,7 @@ def parse(options: Iterable[Option], items: Iterable[tuple[str, str]],
         opt = find(schema, key)
         if opt is None:
             flag = "--" + key.replace("_", "-")
-            raise OptionError(unknown(flag) if unknown else f"No such option '{flag}'.", key)
+            raise OptionError(unknown(flag) if unknown else no_such_option(flag, schema), key)
         if opt.is_flag:
             v = value.strip().lower()
             if v not in _TRUE + _FALSE:
