@@ -48,3 +48,10 @@ def test_json_bytes_is_what_starlette_renders():
 
     doc = {"iri_m_per_km": 1.25, "source": "Straße ø.erd", "rows": [None, 2, "a"]}
     assert json_bytes(doc) == JSONResponse(doc).body
+
+
+def test_workers_run_at_a_lower_priority():
+    from jointride.web.work import WORKER_NICE
+
+    mine = os.nice(0)
+    assert asyncio.run(WorkPools(1).long(os.nice, 0)) == min(19, mine + WORKER_NICE)

@@ -13,6 +13,8 @@ running, ``/api/joint`` took p95 430-620 ms on two cores.  So:
   work.  ``processes=0`` runs the long work in threads too (the former behaviour).
 * The long work's answer is serialised to JSON in the worker (:func:`json_body`), not in
   the server's event loop, which a 10 km profile's documents would hold for a while.
+* The worker processes run at a lower priority (:data:`WORKER_NICE`): a model case is
+  not slowed by long work on its core.
 * The pools of worker processes are shared by the apps of one server process
   (:func:`process_pool`); a pool whose worker died (killed for memory) is replaced.
 """
@@ -30,6 +32,11 @@ from typing import Any
 START_METHOD = "forkserver"
 #: Modules a new worker process starts with (imported once in the fork server).
 PRELOAD = ("jointride.web.api",)
+
+#: Niceness added to the worker processes: when a model case and long work want the same
+#: core, the model case's thread gets it (the kernel's scheduler weighs nice 10 about a
+#: tenth of nice 0); idle cores still run the long work at full speed.
+WORKER_NICE = 10
 
 _pools: dict[int, Any] = {}
 _pools_lock = threading.Lock()
@@ -101,7 +108,7 @@ def process_pool(processes: int) -> Any:
 
                 atexit.register(close_pools)  # before the interpreter tears modules down
             pool = _pools[processes] = ProcessPoolExecutor(
-                processes, mp_context=ctx, initializer=_watch_server, initargs=(os.getpid(),))
+                processes, mp_context=ctx, initializer=_worker_start, initargs=(os.getpid(),))
         return pool
 
 
@@ -122,11 +129,16 @@ def close_pools() -> None:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _watch_server(server_pid: int) -> None:
-    """In a new worker process: exit when the server process is gone (killed, crashed).
+def _worker_start(server_pid: int) -> None:
+    """In a new worker process: lower its priority, and exit when the server is gone.
 
-    A worker holds its own task pipe open, so it would not notice; it checks every 2 s.
+    :data:`WORKER_NICE` is added to its niceness.  A worker holds its own task pipe open,
+    so it would not notice that the server was killed; it checks every 2 s.
     """
+    import contextlib
+
+    with contextlib.suppress(OSError, AttributeError):  # no os.nice on some systems
+        os.nice(WORKER_NICE)
 
     def watch() -> None:
         import time
@@ -365,5 +377,5 @@ class WorkPools:
                               "answer was ready; try again", "", status=503) from None
 
 
-__all__ = ["PRELOAD", "START_METHOD", "ProgressFile", "WorkPools", "close_pools", "cores",
+__all__ = ["PRELOAD", "START_METHOD", "WORKER_NICE", "ProgressFile", "WorkPools", "close_pools", "cores",
            "default_processes", "json_body", "json_bytes", "process_pool"]
