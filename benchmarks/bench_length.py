@@ -52,6 +52,7 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 LENGTHS_KM = (1, 4, 16, 64)
 SPACING = 0.025  # [m]
@@ -87,7 +88,7 @@ def child(kind: str, length_km: float) -> dict[str, float]:
     # warm-up: every compiled kernel loaded (long profiles use the parallel ones, which
     # the 300 m profile below does not reach) and the caches filled, so that neither
     # compilation nor loading is part of the measurement
-    from jointride.jit import warm_up
+    from jointride.batch import warm_up
     from jointride.profile import Profile
     from jointride.profiles.faults import fault_survey
     from jointride.profiles.reports import roughness_report
@@ -220,6 +221,8 @@ def main() -> None:
     if a.child_joints:
         print(json.dumps(random_faults_child(a.child_joints)))
         return
+    if not a.json:
+        print(describe(), flush=True)
     kinds = [k for k in a.kinds.split(",") if k]
     records = []
     mb = 1e6

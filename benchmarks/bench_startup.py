@@ -14,7 +14,7 @@ waits for it):
   fresh install**: every repetition gets a new, empty ``NUMBA_CACHE_DIR`` (numba
   then ignores any cache next to the package), so nothing compiled is on disk; then
   the second run on that same cache;
-* the one-time compilation of all kernels (``jointride.jit.warm_up``) and the
+* the one-time compilation of all kernels (``jointride.batch.warm_up``) and the
   same 1 km ``iri`` once the kernels are cached;
 * end to end on a 10^6-sample two-channel ERD file (25 km at 25 mm): ``jointride
   iri FILE`` (kernels cached) and, with ``--fortran PATH`` or the environment
@@ -48,6 +48,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def run(cmd: list[str], env: dict[str, str] | None = None, stdin: str | None = None) -> float:
@@ -96,6 +97,8 @@ def main() -> None:
     ap.add_argument("--cli", default=None,
                     help='command to run jointride (default: "python -m jointride.cli")')
     args = ap.parse_args()
+    if not getattr(args, 'json', False):
+        print(describe(), flush=True)
     py = sys.executable
     cli = shlex.split(args.cli) if args.cli else [py, "-m", "jointride.cli"]
     rep = args.repeat
@@ -133,7 +136,7 @@ def main() -> None:
         row("jointride iri 1 km, first run (no compiled kernels)", lambda: next(it_first))
         row("jointride iri 1 km, second run", lambda: next(it_second))
 
-        warm_code = "from jointride.jit import warm_up; warm_up(quiet=True)"
+        warm_code = "from jointride.batch import warm_up; warm_up(quiet=True)"
         t_compile = run([py, "-c", warm_code], env=warm_env)
         rows.append(("one-time compilation of all kernels (warm_up)", (t_compile,) * 3))
         print(f"compilation: {t_compile:.1f} s", file=sys.stderr)

@@ -5,6 +5,7 @@ import gzip
 import time
 import tracemalloc
 from importlib.resources import files
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -14,7 +15,8 @@ from hypothesis import strategies as st
 
 from jointride import read_profile
 from jointride.errors import FormatError, InputError
-from jointride.io.text import decimal_comma, read_text
+from jointride.io.decimal import decimal_comma
+from jointride.io.text import read_text
 from jointride.profiles.quality import quality_report, reading_notes
 from jointride.profiles.segments import channel_iri
 
@@ -162,6 +164,33 @@ def test_semicolon_file_with_decimal_commas(tmp_path, erd, truth):
     assert channel_iri(p.channel("left"), p.spacing).iri == pytest.approx(truth, rel=2e-3)
 
 
+def test_whitespace_file_with_decimal_commas(tmp_path, erd, truth):
+    # a European text export: "0,025 -2,668 -2,708", fields by spaces
+    path = tmp_path / "eu.txt"
+    rows = "".join(f"{_comma(d)}  {_comma(a)} {_comma(b)}\n" for d, a, b in zip(
+        erd.distance, erd.channel("LWP") * 1000, erd.channel("RWP") * 1000, strict=True))
+    path.write_text("distance left right\n" + rows)
+    p = read_profile(path, elevation_unit="mm")
+    assert p.channels == ["left", "right"] and p.spacing == pytest.approx(0.025)
+    assert channel_iri(p.channel("left"), p.spacing).iri == pytest.approx(truth, rel=2e-3)
+    assert "whitespace" in p.metadata["decimal_comma"]
+
+
+def test_a_dos_end_of_file_mark_is_not_data(tmp_path, erd):
+    # old DOS editors and profiler software end a file with Ctrl-Z (0x1A)
+    src = Path(EXAMPLE).read_bytes()
+    path = tmp_path / "dos.erd"
+    path.write_bytes(src.replace(b"\n", b"\r\n") + b"\x1a")
+    p = read_profile(path)
+    np.testing.assert_array_equal(p.elevation, erd.elevation)
+    # only as the last byte: a Ctrl-Z among the data is still refused, by line
+    bad = tmp_path / "mid.erd"
+    lines = src.splitlines(keepends=True)
+    bad.write_bytes(b"".join(lines[:20]) + b"\x1a\n" + b"".join(lines[20:]))
+    with pytest.raises(FormatError, match="line 21"):
+        read_profile(bad)
+
+
 def test_ambiguous_whole_number_pairs_refused_with_the_fix(tmp_path):
     path = tmp_path / "amb.csv"
     path.write_text("1,5\n2,25\n1,125\n")
@@ -234,3 +263,93 @@ def test_a_first_line_over_64_kib_is_read(tmp_path, erd, where):
         path.write_text("distance_m,left_m" + " " * 70_000 + "\n" + rows)
     p = read_profile(path)
     np.testing.assert_allclose(p.channel(p.channels[0]), erd.channel("LWP"), atol=1e-9)
+
+
+# ------------------------------------------------- assumed units that look like another one
+
+
+def _suspects(p):
+    return [w for w in quality_report(p).warnings if w.code.endswith("_unit_suspect")]
+
+
+def test_inch_stations_in_feet_a_warning_naming_the_column_and_the_fix(tmp_path, erd):
+    # a 1-inch profiler writing stations in ft: steps of 1/12 = 0.0833 "m"
+    n = 4000
+    path = tmp_path / "inch.csv"
+    pd.DataFrame({"station": np.arange(n) / 12.0,
+                  "left": erd.channel("LWP")[:n]}).to_csv(path, index=False)
+    p = read_profile(path)
+    (w,) = _suspects(p)
+    assert w.code == "distance_unit_suspect"
+    assert w.details["suggested_distance_unit"] == "ft"
+    assert w.details["spacing_if_suggested_m"] == pytest.approx(0.0254, rel=1e-9)  # 1 in
+    assert w.details["column"] == "station"
+    assert "distance column `station` has no unit; assumed m, but its steps of 0.08333" in \
+        w.message
+    assert "give `--distance-unit ft` or name the column `station_ft`" in w.message
+    # both fixes the message gives read the file at 1 in
+    assert read_profile(path, distance_unit="ft").spacing == pytest.approx(0.0254, rel=1e-9)
+    renamed = tmp_path / "renamed.csv"
+    renamed.write_text(path.read_text().replace("station,", "station_ft,", 1))
+    q = read_profile(renamed)
+    assert q.spacing == pytest.approx(0.0254, rel=1e-9) and not _suspects(q)
+
+
+def test_the_warning_is_in_the_json_record(tmp_path, erd):
+    import json
+
+    from click.testing import CliRunner
+
+    from jointride.cli.profiles import iri_command
+
+    res = CliRunner().invoke(iri_command, [str(_feet_file(tmp_path, erd)), "--json", "--no-psi"])
+    assert res.exit_code == 0, res.output
+    (w,) = [w for w in json.loads(res.stdout)["files"][0]["warnings"]
+            if w["code"] == "distance_unit_suspect"]
+    assert "`--distance-unit ft` or name the column `station_ft`" in w["message"]
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.25 * 0.3048, 0.3048, 0.25])
+def test_metre_files_on_usual_grids_have_no_unit_warning(tmp_path, erd, dx):
+    # 25 mm, 0.25 ft and 1 ft expressed in m, 0.25 m: usual intervals in metres
+    n = 3000
+    path = tmp_path / "m.csv"
+    pd.DataFrame({"station": np.arange(n) * dx,
+                  "left": erd.channel("LWP")[:n]}).to_csv(path, index=False)
+    assert _suspects(read_profile(path)) == []
+
+
+def test_the_shipped_example_as_unitless_csv_has_no_unit_warning(tmp_path, erd):
+    path = tmp_path / "ex.csv"
+    pd.DataFrame({"station": erd.distance, "left": erd.channel("LWP"),
+                  "right": erd.channel("RWP")}).to_csv(path, index=False)
+    p = read_profile(path)
+    assert p.metadata["units_assumed"] == ["elevation", "distance"]
+    assert _suspects(p) == []
+
+
+def test_inch_elevations_a_warning_with_the_iri_they_would_give(tmp_path, erd, truth):
+    path = tmp_path / "in.csv"
+    pd.DataFrame({"distance_m": erd.distance,
+                  "left": erd.channel("LWP") / 0.0254}).to_csv(path, index=False)
+    p = read_profile(path)
+    (w,) = _suspects(p)
+    assert (w.code, w.channel) == ("elevation_unit_suspect", "left")
+    assert w.details["suggested_elevation_unit"] == "in"
+    # IRI is linear in the elevations: the IRI as read, times one inch, is the true one
+    assert w.details["iri_m_per_km"] == pytest.approx(truth / 0.0254, rel=1e-6)
+    assert w.details["iri_if_suggested_m_per_km"] == pytest.approx(truth, rel=1e-6)
+    assert "give `--elevation-unit in` or name the column `left_in`" in w.message
+    assert "implausible_iri" not in {x.code for x in quality_report(p).warnings}
+    fixed = read_profile(path, elevation_unit="in")
+    assert channel_iri(fixed.channel("left"), fixed.spacing).iri == pytest.approx(truth,
+                                                                                  rel=1e-6)
+    assert _suspects(fixed) == []
+
+
+def test_stated_elevation_units_keep_the_plain_implausible_iri(tmp_path, erd):
+    path = tmp_path / "mm.csv"  # the unit is stated (m) and wrong: no unit was assumed
+    pd.DataFrame({"distance_m": erd.distance,
+                  "left_m": erd.channel("LWP") * 1000}).to_csv(path, index=False)
+    codes = {w.code for w in quality_report(read_profile(path)).warnings}
+    assert "implausible_iri" in codes and "elevation_unit_suspect" not in codes
