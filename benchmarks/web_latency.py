@@ -35,8 +35,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_batch import machine  # noqa: E402
 from bench_web import free_port, write_profile  # noqa: E402
+from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
 def main() -> None:
@@ -138,7 +138,7 @@ def main() -> None:
             server.terminate()
             server.wait(timeout=30)
     ms = 1e3 * np.asarray(times)
-    print("\n".join(machine()))
+    print(describe())
     print(f"load average at the end: {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(f"server options: {' '.join(args.serve_arg) or '(defaults)'}")
     print(f"largest sweep: {n_values} values with time_domain ({sweep_alone:.2f} s alone); "

@@ -356,7 +356,7 @@ class WorkPools:
 
         Raises
         ------
-        jointride.web.api.OptionError
+        jointride.web.params.OptionError
             503 if the worker process died (the pool is replaced for the next request).
         """
         if self.processes == 0:
@@ -371,11 +371,11 @@ class WorkPools:
             return await asyncio.wrap_future(pool.submit(func, *args))
         except BrokenProcessPool:
             _drop_pool(self.processes, pool)
-            from .api import OptionError
+            from .params import OptionError
 
             raise OptionError("the worker process stopped (out of memory?) before the "
                               "answer was ready; try again", "", status=503) from None
 
 
-__all__ = ["PRELOAD", "START_METHOD", "WORKER_NICE", "ProgressFile", "WorkPools", "close_pools", "cores",
-           "default_processes", "json_body", "json_bytes", "process_pool"]
+__all__ = ["PRELOAD", "START_METHOD", "WORKER_NICE", "ProgressFile", "WorkPools", "close_pools",
+           "cores", "default_processes", "json_body", "json_bytes", "process_pool"]
