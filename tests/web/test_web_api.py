@@ -324,7 +324,7 @@ def test_serve_command_options(monkeypatch, capsys):
 
 def test_upload_directory_is_private(tmp_path, monkeypatch):
     """While a request runs, its files sit in a directory only the server's user can open."""
-    import jointride.web.api as api
+    import jointride.web.uploads as api
 
     seen = {}
     real = api.profile_documents

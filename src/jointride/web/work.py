@@ -31,7 +31,7 @@ from typing import Any
 #: (``forkserver``), never a fork of the server with its threads; ``spawn`` elsewhere.
 START_METHOD = "forkserver"
 #: Modules a new worker process starts with (imported once in the fork server).
-PRELOAD = ("jointride.web.api",)
+PRELOAD = ("jointride.web.model", "jointride.web.uploads")
 
 #: Niceness added to the worker processes: when a model case and long work want the same
 #: core, the model case's thread gets it (the kernel's scheduler weighs nice 10 about a
