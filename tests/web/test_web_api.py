@@ -377,3 +377,19 @@ def test_text_upload_with_file_options(client, capsys, tmp_path):
                    "--json", "--workers", "1", "-q")
     assert without_ids(got.json()["iri"]) == _rename(iri, str(path), "run.csv")
     os.remove(path)
+
+
+def test_section_faults_joints_only_is_the_cli_document(client, capsys):
+    """``section_faults=joints`` reaches the job (it once was dropped on the way)."""
+    with open(EXAMPLE, "rb") as fh:
+        data = fh.read()
+    form = {"section_length": "100m", "section_faults": "joints", "model": "false"}
+    got = client.post("/api/profiles", files=[("files", ("ex.erd", data))], data=form)
+    assert got.status_code == 200, got.text
+    expected = cli_json(capsys, "faults", EXAMPLE, "--section-length", "100m",
+                        "--section-faults", "joints", "--no-model", "--json", "--workers",
+                        "1", "-q")
+    doc = json.loads(json.dumps(got.json()["faults"]["files"][0]).replace("ex.erd", EXAMPLE))
+    doc.pop("upload_id")  # the web's own key
+    assert doc == expected["files"][0]
+    assert "cracks left out" in json.dumps(doc)
