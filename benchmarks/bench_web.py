@@ -45,6 +45,19 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def wait_until_up(client, seconds: float = 60.0) -> None:
+    """Wait for the server behind an httpx client to answer a joint case (else exit)."""
+    import httpx
+
+    for _ in range(int(seconds / 0.1)):
+        try:
+            client.get("/api/joint", params={"no_time_domain": "true"})
+            return
+        except httpx.TransportError:
+            time.sleep(0.1)
+    raise SystemExit("the server did not start")
+
+
 def write_profile(directory: Path) -> Path:
     """A 10 km two-channel jointed-concrete ERD file (4.5 m slabs, ~1.5 m/km)."""
     from jointride.io import write_erd
@@ -89,14 +102,7 @@ def main() -> None:
                                    "127.0.0.1", "--port", str(port)], env=os.environ.copy())
         try:
             with httpx.Client(base_url=base, timeout=600) as c:
-                for _ in range(600):  # up to 60 s for the server to start
-                    try:
-                        c.get("/api/joint", params={"no_time_domain": "true"})
-                        break
-                    except httpx.TransportError:
-                        time.sleep(0.1)
-                else:
-                    raise SystemExit("the server did not start")
+                wait_until_up(c)
                 faults = [f"{0.5 * i:g}mm" for i in range(20)]
                 expected = {f: joint_document([("fault", f)]) for f in faults}
                 for f in faults:  # warm up (compilation, caches) before timing

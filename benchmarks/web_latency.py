@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_web import free_port, write_profile  # noqa: E402
+from bench_web import free_port, wait_until_up, write_profile  # noqa: E402
 from machine import describe  # noqa: E402  (benchmarks/machine.py)
 
 
@@ -61,14 +61,7 @@ def main() -> None:
                                   env=os.environ.copy())
         try:
             with httpx.Client(base_url=base, timeout=600) as c:
-                for _ in range(600):  # up to 60 s for the server to start
-                    try:
-                        c.get("/api/joint", params={"no_time_domain": "true"})
-                        break
-                    except httpx.TransportError:
-                        time.sleep(0.1)
-                else:
-                    raise SystemExit("the server did not start")
+                wait_until_up(c)
                 many = ",".join(f"{0.01 * i:.2f}mm" for i in range(1000))
                 r = c.get("/api/sweep", params={"parameter": "fault", "values": many,
                                                 "time_domain": "true"})

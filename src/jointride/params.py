@@ -115,7 +115,16 @@ class Quantity:
         return number
 
 
-class Number(Quantity):
+class _Plain(Quantity):
+    """A value without units, checked against ``limits`` (a :class:`jointride.checks.Range`)."""
+
+    def __init__(self, limits: Any = None) -> None:
+        self.limits = limits
+        self.kind = ""
+        self.minimum = None
+
+
+class Number(_Plain):
     """A plain number (PSI, Eq. 10's slope, a jerk in m/s^3), checked against ``limits``.
 
     Read by :func:`jointride.units.parse_number` (no expressions, no ``nan``/``inf``).
@@ -133,10 +142,6 @@ class Number(Quantity):
 
     name = "number"
 
-    def __init__(self, limits: Any = None) -> None:
-        self.limits = limits
-        self.kind = ""
-
     def parse(self, value: Any) -> float:
         """A plain number (:func:`jointride.units.parse_number`).
 
@@ -152,7 +157,7 @@ class Number(Quantity):
         return float(value if isinstance(value, float) else parse_number(str(value), ""))
 
 
-class Count(Quantity):
+class Count(_Plain):
     """A whole number (a count, a seed): ASCII digits only, checked against ``limits``.
 
     ``1e9``, ``1_000``, ``-1`` and ``+3`` are refused by the grammar; the value is
@@ -170,10 +175,6 @@ class Count(Quantity):
     """
 
     name = "integer"
-
-    def __init__(self, limits: Any = None) -> None:
-        self.limits = limits
-        self.kind = ""
 
     def parse(self, value: Any) -> int:
         """A whole number of ASCII digits.
