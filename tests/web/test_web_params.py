@@ -99,3 +99,28 @@ def test_missing_and_unknown_options(capsys):
     assert err.value.message == cli_error(capsys, ["joint", "--slab-lenght", "4m"])
     with pytest.raises(OptionError, match="not an option of the web API"):
         parse(schema.JOINT, [("xlsx", "a.xlsx")])
+
+
+MALFORMED = [  # (query, field): each a 422 with one line naming the field
+    ("/api/joint?fault=%FF", "fault"), ("/api/joint?fault=3mm&fault=%00", "fault"),
+    ("/api/joint?units=x", "units"), ("/api/joint?channel=a", "channel"),
+    ("/api/sweep?parameter=&values=1mm", "parameter"), ("/api/sweep?values=1mm", "parameter"),
+    ("/api/sweep?parameter=--help&values=1mm", "parameter"),
+    ("/api/max-fault?target=iri_total&limit=x", "limit"),
+    ("/api/joint/shape?pattern=%E2%80%AE", "pattern"),
+    ("/api/joint/workbook?fault=1e400mm", "fault"), ("/api/joint?" + "a=b&" * 2000, "a"),
+    ("/api/joint?psi=true", "psi"), ("/api/joint?no_time_domain=maybe", "no_time_domain"),
+    ("/api/joint?iri_speed=0km/h", "iri_speed"), ("/api/joint?base_road=Z", "base_road"),
+    ("/api/joint/response?vehicle=custom", "vehicle"), ("/api/joint?json=true", "json"),
+]
+
+
+@pytest.mark.parametrize(("url", "field"), MALFORMED, ids=[u[:40] for u, _ in MALFORMED])
+def test_malformed_query_is_a_422_naming_the_field(url, field):
+    from fastapi.testclient import TestClient
+
+    from jointride.web.app import create_app
+
+    got = TestClient(create_app(long_workers=0)).get(url)
+    assert got.status_code == 422, got.text
+    assert got.json()["field"] == field and "\n" not in got.json()["detail"]
