@@ -324,18 +324,19 @@ def test_serve_command_options(monkeypatch, capsys):
 
 def test_upload_directory_is_private(tmp_path, monkeypatch):
     """While a request runs, its files sit in a directory only the server's user can open."""
-    import jointride.web.api as api
+    import jointride.web.uploads as api
 
     seen = {}
     real = api.profile_documents
 
-    def spy(directory, form):
+    def spy(directory, form, progress=None):
         seen["mode"] = os.stat(directory).st_mode & 0o777
         seen["files"] = sorted(os.listdir(directory))
-        return real(directory, form)
+        return real(directory, form, progress)
 
     monkeypatch.setattr(api, "profile_documents", spy)
-    client = TestClient(create_app(temp_root=str(tmp_path)))
+    # long work in this process's threads (a worker process would not see the spy)
+    client = TestClient(create_app(temp_root=str(tmp_path), long_workers=0))
     with open(EXAMPLE, "rb") as fh:
         got = client.post("/api/profiles", files=[("files", ("a b.erd", fh.read()))],
                           data={"model": "false"})
@@ -376,3 +377,19 @@ def test_text_upload_with_file_options(client, capsys, tmp_path):
                    "--json", "--workers", "1", "-q")
     assert without_ids(got.json()["iri"]) == _rename(iri, str(path), "run.csv")
     os.remove(path)
+
+
+def test_section_faults_joints_only_is_the_cli_document(client, capsys):
+    """``section_faults=joints`` reaches the job (it once was dropped on the way)."""
+    with open(EXAMPLE, "rb") as fh:
+        data = fh.read()
+    form = {"section_length": "100m", "section_faults": "joints", "model": "false"}
+    got = client.post("/api/profiles", files=[("files", ("ex.erd", data))], data=form)
+    assert got.status_code == 200, got.text
+    expected = cli_json(capsys, "faults", EXAMPLE, "--section-length", "100m",
+                        "--section-faults", "joints", "--no-model", "--json", "--workers",
+                        "1", "-q")
+    doc = json.loads(json.dumps(got.json()["faults"]["files"][0]).replace("ex.erd", EXAMPLE))
+    doc.pop("upload_id")  # the web's own key
+    assert doc == expected["files"][0]
+    assert "cracks left out" in json.dumps(doc)
