@@ -8,6 +8,7 @@ import io
 import json
 import os
 import shutil
+import tempfile
 from importlib.resources import files
 from pathlib import Path
 
@@ -18,7 +19,12 @@ from jointride.cli import main
 pytestmark = pytest.mark.browser
 
 EXAMPLE = str(files("jointride") / "data" / "example_jcp.erd")
-IMG = Path(__file__).resolve().parents[2] / "docs" / "img"
+#: The README's screenshots, rewritten by the browser tests only when asked
+#: (``JOINTRIDE_REFRESH_SCREENSHOTS=1``); otherwise they go to a temporary folder, so a
+#: test run leaves the tree as it was.
+IMG = (Path(__file__).resolve().parents[2] / "docs" / "img"
+       if os.environ.get("JOINTRIDE_REFRESH_SCREENSHOTS") == "1"
+       else Path(tempfile.gettempdir()) / "jointride-screenshots")
 #: Generous for a loaded 2-core machine; a joint case takes ~0.1 s, the example upload ~2 s.
 TIMEOUT_MS = 60_000
 
