@@ -135,9 +135,11 @@ def tire_envelope(
     return moving_average(rolling_wheel(y, drop), n_contact)
 
 
-def _pad_nearest(y: NDArray, before: int, after: int) -> NDArray:
-    """``y`` extended by ``before`` copies of its first and ``after`` of its last sample."""
-    return np.concatenate((np.full(before, y[0]), y, np.full(after, y[-1])))
+def _reaching(bad: NDArray, before: int, after: int) -> NDArray:
+    """Outputs whose window ``i - before .. i + after`` holds a ``bad`` sample (the ends
+    padded with the nearest sample, as the filters pad the signal)."""
+    padded = np.pad(bad, (before, after), mode="edge")
+    return np.convolve(padded, np.ones(before + after + 1), mode="valid") > 0
 
 
 def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
@@ -166,14 +168,14 @@ def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
     """
     y = np.asarray(y, dtype=np.float64)
     n, h = y.shape[0], drop.shape[0] // 2
-    yp = _pad_nearest(y, h, h)
+    yp = np.pad(y, h, mode="edge")
     out = yp[0:n] - drop[0]
     tmp = np.empty_like(out)  # one buffer for the shifted rims (memory: 3 profiles)
     for j in range(1, drop.shape[0]):
         np.fmax(out, np.subtract(yp[j:j + n], drop[j], out=tmp), out=out)
-    if not np.isfinite(y).all():  # fmax skips NaN: mark every span that reaches one
-        bad = np.convolve(~np.isfinite(y), np.ones(2 * h + 1), mode="same") > 0
-        out[bad] = np.nan
+    bad = ~np.isfinite(y)
+    if bad.any():  # fmax skips NaN: mark every span that reaches one
+        out[_reaching(bad, h, h)] = np.nan
     return out
 
 
@@ -204,18 +206,18 @@ def moving_average(y: NDArray, size: int) -> NDArray:
     """
     y = np.asarray(y, dtype=np.float64)
     n, before = y.shape[0], size // 2
+    after = size - before - 1
     bad = ~np.isfinite(y)
-    yp = _pad_nearest(np.where(bad, 0.0, y) if bad.any() else y, before, size - before - 1)
+    any_bad = bool(bad.any())
+    yp = np.pad(np.where(bad, 0.0, y) if any_bad else y, (before, after), mode="edge")
     steps = np.empty(n)
     steps[0] = np.cumsum(yp[:size])[-1]
     np.subtract(yp[size:], yp[:n - 1], out=steps[1:])
     del yp
     out = np.cumsum(steps, out=steps)  # in place: the same sequential sums
     out /= size
-    if bad.any():
-        hit = np.convolve(_pad_nearest(bad, before, size - before - 1), np.ones(size),
-                          mode="valid") > 0
-        out[hit[:n]] = np.nan
+    if any_bad:
+        out[_reaching(bad, before, after)] = np.nan
     return out
 
 
