@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import resource
 import statistics
 import subprocess
@@ -63,24 +62,10 @@ from jointride.standards.e1926 import (
 )
 
 
-def cpu_line() -> str:
-    """CPU model, LLVM's name for it, its vector features and this host's E1926 lanes."""
-    return describe()
-
-
-def versions() -> str:
-    import llvmlite
-
-    return (f"Python {platform.python_version()}, numpy {np.__version__}, "
-            f"numba {numba.__version__}, llvmlite {llvmlite.__version__}")
-
-
 def machine() -> str:
-    return (
-        f"{cpu_line()}; numba threads "
-        f"{numba.get_num_threads()} ({numba.threading_layer() if _ran_parallel else '-'}); "
-        f"{versions()}, scipy {scipy.__version__}"
-    )
+    """:func:`machine.describe` (CPU, vector features, lanes, versions) and numba's threads."""
+    return (f"{describe()}; numba threads {numba.get_num_threads()} "
+            f"({numba.threading_layer() if _ran_parallel else '-'})")
 
 
 _ran_parallel = False
@@ -236,8 +221,7 @@ def lane_table(lanes: list[int], n: int, dx: float, rep: int, max_load: float,
     one kept)."""
     print(f"# E1926 lanes on this CPU: {n:,} samples at {dx} m, medians of {rep} "
           f"interleaved runs\n")
-    print(cpu_line())
-    print(versions() + "\n")
+    print(describe() + "\n")
     print("| lanes | threads x lanes | iri x sequential | kernel x sequential | "
           "iri / kernel | sequential M/s | iri M/s | rel. diff. | load before / after |")
     print("|---:|---|---:|---:|---:|---:|---:|---:|---|")
@@ -433,7 +417,7 @@ def main(argv=None) -> int:
         capture_output=True, text=True, check=True,
     )
     print(mem.stdout.rstrip())
-    print(f"\nMachine: {machine()}")
+    print(f"\n{machine()}")
     return 0
 
 

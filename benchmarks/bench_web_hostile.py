@@ -38,16 +38,21 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def get(url: str) -> tuple[int, float]:
+def _timed(req: str | urllib.request.Request, timeout: float) -> tuple[int, float]:
+    """Status and milliseconds of one request, its body read (an HTTP error is a status)."""
     t0 = time.perf_counter()
     try:
-        with urllib.request.urlopen(url, timeout=120) as r:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
             r.read()
             status = r.status
     except urllib.error.HTTPError as exc:
         exc.read()
         status = exc.code
     return status, 1000.0 * (time.perf_counter() - t0)
+
+
+def get(url: str) -> tuple[int, float]:
+    return _timed(url, 120)
 
 
 def post_file(url: str, name: str, data: bytes, fields: dict[str, str]) -> tuple[int, float]:
@@ -60,15 +65,7 @@ def post_file(url: str, name: str, data: bytes, fields: dict[str, str]) -> tuple
     body = b"".join(parts) + f"--{boundary}--\r\n".encode()
     req = urllib.request.Request(url, data=body, method="POST", headers={
         "content-type": f"multipart/form-data; boundary={boundary}"})
-    t0 = time.perf_counter()
-    try:
-        with urllib.request.urlopen(req, timeout=300) as r:
-            r.read()
-            status = r.status
-    except urllib.error.HTTPError as exc:
-        exc.read()
-        status = exc.code
-    return status, 1000.0 * (time.perf_counter() - t0)
+    return _timed(req, 300)
 
 
 def main() -> None:

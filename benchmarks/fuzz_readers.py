@@ -135,9 +135,10 @@ def _same_as_reference(path: Path, reader, stream_bytes: int, text_module) -> st
 
     import numpy as np
 
-    if path.read_bytes()[:2] == b"\x1f\x8b":  # compared on the decompressed file
+    data = path.read_bytes()
+    if data[:2] == b"\x1f\x8b":  # compared on the decompressed file
         plain = path.with_name("plain_" + path.name)
-        plain.write_bytes(gzip.decompress(path.read_bytes()))
+        plain.write_bytes(gzip.decompress(data))
         path = plain
     got = reader(path).elevation
     saved = text_module.STREAM_BYTES, text_module._FAST_SEPS

@@ -233,9 +233,9 @@ def check(path: Path, data: bytes, kind: str, seed_data: bytes, reader) -> Outco
     src = str(path)
     # compressed data is read through read_profile, which finds gzip by its magic bytes
     # whatever the file's name (the format readers take the decompressed file)
-    reads = read_profile if data[:2] == b"\x1f\x8b" else reader
+    reads = reader
     if data[:2] == b"\x1f\x8b":  # the oracle counts the lines of what the reader reads
-        data = gzip.decompress(data)
+        reads, data = read_profile, gzip.decompress(data)
     try:
         prof = reads(path)
     except (FormatError, InputError) as exc:
