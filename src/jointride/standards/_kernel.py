@@ -474,16 +474,28 @@ def abs_rate_block_sums(
     return out
 
 
-#: Set when the chunked E1926 kernels (LLVM IR through numba intrinsics) could not be
-#: compiled on this install: from then on the sequential kernel runs in their place.
+#: Why the chunked E1926 kernels could not be compiled on this install, in the order of
+#: :func:`_chunked_kernels`: with one entry the LLVM-IR kernels failed and the SIMD
+#: fallback runs in their place, with two the sequential kernel runs.
 _CHUNKED_UNAVAILABLE: list[str] = []
+
+
+def _chunked_kernels(jit: Any) -> tuple:
+    """The chunked E1926 kernels, preferred first: ``(name, lanes, pool kernel, one-group kernel)``.
+
+    The LLVM-IR lane kernel (``LANES`` lanes, state in vector registers), then the SIMD
+    fallback in plain numba (``FALLBACK_LANES`` lanes, lane arrays vectorised by LLVM).
+    """
+    return (("E1926", jit.LANES, jit._chunked, jit._chunked_one),
+            ("fallback E1926", jit.FALLBACK_LANES, jit._chunked_fb, jit._chunked_fb_one))
 
 
 def _run_chunked(base: tuple, ntask: int, w: int, block: int, out: Any,
                  parallel: bool | None = None) -> Any:
     """Run the chunked E1926 kernel on ``ntask`` lane groups (announcing a first
-    compilation); None when it cannot be compiled here, so that the caller runs the
-    sequential kernel instead.
+    compilation); None when no chunked kernel can be compiled here (or the fallback's
+    wider lane groups do not fit the profile), so that the caller runs the sequential
+    kernel instead.
 
     ``base`` is ``(y, k, dx, st, pr, z0)``; ``block`` 0 gives the total (returned), else
     the block sums go to ``out``. One group runs in this thread (``_chunked_one``), more
@@ -492,34 +504,45 @@ def _run_chunked(base: tuple, ntask: int, w: int, block: int, out: Any,
 
     The chunked kernels are written in LLVM IR through numba's ``intrinsic`` API, which a
     future numba or llvmlite could change: a failure to compile them (a ``NumbaError``,
-    raised before any data is touched) costs speed, never a result. It is reported once
-    on stderr. Kernels do not raise at run time (no bounds checks), so nothing else is
-    caught here.
+    raised before any data is touched) costs speed, never a result. The SIMD fallback
+    (:func:`jointride.standards._kernel_jit._chunked_fb`, plain numba) then runs, with
+    the same chunks and warm-up (``ntask`` lowered if its lane groups are longer than the
+    profile allows, :data:`MIN_CHUNK_WARMUPS`), and if it fails too, the sequential
+    kernel. Each failure is reported once on stderr with the kernel that now runs.
+    Kernels do not raise at run time (no bounds checks), so nothing else is caught here.
     """
-    if _CHUNKED_UNAVAILABLE:
-        return None
     from contextlib import nullcontext
 
     from numba.core.errors import NumbaError
 
-    pool = ntask > 1 if parallel is None else parallel
     jit = _jit()
-    if pool:
-        disp, what, args = jit._chunked, "parallel E1926", (*base, ntask, w, block, out)
-    else:
-        disp, what, args = jit._chunked_one, "chunked E1926", (*base, w, block, out)
-    announce_compile(disp, what, args)
-    try:
-        with PARALLEL_LOCK if pool else nullcontext():
-            return disp(*args)
-    except NumbaError as exc:
-        _CHUNKED_UNAVAILABLE.append(f"{type(exc).__name__}: {exc}".splitlines()[0])
-        print(f"jointride: the {what} kernel does not compile with this numba "
-              f"({_CHUNKED_UNAVAILABLE[0][:200]}); using the sequential kernel "
-              "(same results, slower)", file=sys.stderr, flush=True)
-        return None
-
-
+    kernels = _chunked_kernels(jit)
+    n = base[0].shape[0] - base[1]
+    while len(_CHUNKED_UNAVAILABLE) < len(kernels):
+        name, lanes, pooled, one = kernels[len(_CHUNKED_UNAVAILABLE)]
+        if lanes != jit.LANES:  # the plan was made for LANES lanes a group
+            ntask = min(ntask, n // (lanes * MIN_CHUNK_WARMUPS * w))
+            if ntask < 1:
+                return None
+        pool = ntask > 1 if parallel is None else parallel
+        if pool:
+            disp, what, args = pooled, f"parallel {name}", (*base, ntask, w, block, out)
+        else:
+            disp, what, args = one, f"chunked {name}", (*base, w, block, out)
+        announce_compile(disp, what, args)
+        try:
+            with PARALLEL_LOCK if pool else nullcontext():
+                return disp(*args)
+        except NumbaError as exc:
+            _CHUNKED_UNAVAILABLE.append(f"{type(exc).__name__}: {exc}".splitlines()[0])
+            nxt = len(_CHUNKED_UNAVAILABLE)
+            now = (f"the SIMD {kernels[nxt][0]} kernel ({kernels[nxt][1]} lanes a thread, "
+                   "same results, slower)" if nxt < len(kernels)
+                   else "the sequential kernel (same results, slower)")
+            print(f"jointride: the {what} kernel does not compile with this numba "
+                  f"({_CHUNKED_UNAVAILABLE[-1][:200]}); using {now}",
+                  file=sys.stderr, flush=True)
+    return None
 
 
 # ---------------------------------------------------------------------------

@@ -680,6 +680,195 @@ def _chunked_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - com
 
 
 # ---------------------------------------------------------------------------
+# the SIMD fallback of the chunked kernels: lane arrays in plain numba
+# ---------------------------------------------------------------------------
+# Runs when the LLVM-IR kernels above do not compile (a numba or llvmlite that changed
+# the intrinsic API): no intrinsic, no hand-written IR, only numba itself.  The same
+# chunks, warm-up and finish as ``_chunked`` (``_chunked_finish`` is shared), with
+# FALLBACK_LANES lanes per thread whose state lives in small arrays updated by a loop
+# over the lanes that LLVM vectorises (as the jerk kernel's ``_jerk_lanes``): the
+# state goes through L1 at each step instead of staying in registers, so this is
+# slower than the IR kernel but still SIMD.  Per lane the arithmetic is the
+# sequential kernel's, operation for operation in the same order (``contract`` only).
+# Block sums: the running block sum of each lane is a lane array too, reset by a
+# select where a block starts, and stored after every step; the sums are read out at
+# the block ends afterwards, so the step loop has no branch and the summation order
+# is that of ``_abs_rate_block_seq`` (0, then the block's rates in turn).
+
+#: Lanes per thread of the fallback kernel: 16 on every CPU (see docs/performance.md). [-]
+FALLBACK_LANES = 16
+
+
+@numba.njit(cache=_CACHE, fastmath=_FM)
+def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  # pragma: no cover
+    """:func:`_lanes` with lane arrays: lanes ``g0 .. g0+FALLBACK_LANES-1``, same outputs.
+
+    Lane ``g`` simulates ``T`` intervals from ``q = g (T-W)`` and counts them from local
+    step ``W`` on (``g > 0``, started from ``[s, 0, s, 0]``) or from 0 (``g = 0``, from
+    ``z0``).  ``block == 0``: ``acc[g]`` gets the lane's sum; ``block > 0``: the sums of
+    the blocks owned by the lane go to ``out``, those of its first and last block to
+    ``stash[g]``.  ``zend[g]`` gets the final state.
+
+    The lane arrays of the step loop are rows of one array ``wk`` indexed ``r L + j``
+    (``L`` a constant): LLVM then sees that they do not overlap and vectorises the loop
+    over the lanes without a run-time overlap test at every step.
+    """
+    L = FALLBACK_LANES
+    s00, s01, s02, s03 = st[0, 0], st[0, 1], st[0, 2], st[0, 3]
+    s10, s11, s12, s13 = st[1, 0], st[1, 1], st[1, 2], st[1, 3]
+    s20, s21, s22, s23 = st[2, 0], st[2, 1], st[2, 2], st[2, 3]
+    s30, s31, s32, s33 = st[3, 0], st[3, 1], st[3, 2], st[3, 3]
+    p0, p1, p2, p3 = pr[0], pr[1], pr[2], pr[3]
+    step = T - W
+    sbuf = np.empty((TILE, L))  # slopes of the tile
+    kbuf = np.empty((TILE, L))  # block mode: 0.0 where a block starts, then the block sum
+    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, and
+    # the mask (1.0 for the lanes counted in the current step, else 0.0)
+    wk = np.zeros(6 * L)
+    lstart = np.empty(L, dtype=np.int64)  # first counted local step
+    fb = np.empty(L, dtype=np.int64)  # first and last block of the lane
+    lb = np.empty(L, dtype=np.int64)
+    for j in range(L):
+        g = g0 + j
+        q = g * step
+        if g == 0:
+            for r in range(4):
+                wk[r * L + j] = z0[r]
+            wk[5 * L + j] = 1.0
+            lstart[j] = 0
+        else:
+            sl = (y[q + k] - y[q]) * inv
+            wk[j] = sl
+            wk[L + j] = 0.0
+            wk[2 * L + j] = sl
+            wk[3 * L + j] = 0.0
+            lstart[j] = W
+        if block > 0:
+            fb[j] = (q + lstart[j]) // block
+            lb[j] = (q + T - 1) // block
+            stash[g, 0] = 0.0
+            stash[g, 1] = 0.0
+    for t0 in range(0, T, TILE):
+        tl = min(TILE, T - t0)
+        for j in range(L):
+            base = (g0 + j) * step + t0
+            for t in range(tl):
+                sbuf[t, j] = (y[base + t + k] - y[base + t]) * inv
+            if block > 0:
+                ph = base % block  # (interval index) % block at local step t0
+                for t in range(tl):
+                    kbuf[t, j] = 0.0 if ph == 0 else 1.0
+                    ph += 1
+                    if ph == block:
+                        ph = 0
+        # lanes g > 0 are counted from local step W on: split the tile there
+        split = W - t0 if t0 <= W < t0 + tl else 0
+        for phase in range(2):
+            lo = 0 if phase == 0 else split
+            hi = split if phase == 0 else tl
+            if phase == 1 and t0 + split >= W:
+                for j in range(L):
+                    wk[5 * L + j] = 1.0
+            if block == 0:
+                for t in range(lo, hi):
+                    for j in range(L):
+                        a = wk[j]
+                        b = wk[L + j]
+                        c = wk[2 * L + j]
+                        d = wk[3 * L + j]
+                        s = sbuf[t, j]
+                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                        wk[j] = n1
+                        wk[L + j] = n2
+                        wk[2 * L + j] = n3
+                        wk[3 * L + j] = n4
+                        wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+            else:
+                for t in range(lo, hi):
+                    for j in range(L):
+                        a = wk[j]
+                        b = wk[L + j]
+                        c = wk[2 * L + j]
+                        d = wk[3 * L + j]
+                        s = sbuf[t, j]
+                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                        wk[j] = n1
+                        wk[L + j] = n2
+                        wk[2 * L + j] = n3
+                        wk[3 * L + j] = n4
+                        prev = wk[4 * L + j] if kbuf[t, j] != 0.0 else 0.0
+                        part = prev + wk[5 * L + j] * abs(n1 - n3)
+                        wk[4 * L + j] = part
+                        kbuf[t, j] = part
+        if block > 0:
+            # read the sums out at the block ends of the tile (interval i ends its
+            # block when (i + 1) % block == 0); blocks wholly in a warm-up are skipped
+            for j in range(L):
+                g = g0 + j
+                i0 = g * step + t0  # interval of local step t0
+                first = max(lstart[j] - t0, 0)
+                e = block - 1 - i0 % block
+                if e < first:
+                    e += ((first - e + block - 1) // block) * block
+                for t in range(e, tl, block):
+                    bb = (i0 + t) // block
+                    if bb == fb[j]:
+                        stash[g, 0] += kbuf[t, j]
+                    elif bb == lb[j]:
+                        stash[g, 1] += kbuf[t, j]
+                    else:
+                        out[bb] = kbuf[t, j]
+    for j in range(L):
+        g = g0 + j
+        for r in range(4):
+            zend[g, r] = wk[r * L + j]
+        if block == 0:
+            acc[g] = wk[4 * L + j]
+        elif (g * step + T) % block != 0:
+            # pending partial block at the lane end: always the lane's last block
+            if lb[j] == fb[j]:
+                stash[g, 0] += wk[4 * L + j]
+            else:
+                stash[g, 1] += wk[4 * L + j]
+
+
+@numba.njit(cache=_CACHE, parallel=True, fastmath=_FM)
+def _chunked_fb(y, k, dx, st, pr, z0, ntask, W, block, out):  # pragma: no cover - compiled
+    """:func:`_chunked` on ``ntask * FALLBACK_LANES`` lanes of :func:`_lanes_fb`. [m/m]"""
+    n = y.shape[0] - k
+    G = ntask * FALLBACK_LANES
+    T = (n + (G - 1) * W) // G
+    inv = 1.0 / (k * dx)
+    stash = np.zeros((G, 2))
+    zend = np.empty((G, 4))
+    acc = np.zeros(G)
+    for task in prange(ntask):
+        _lanes_fb(y, k, inv, st, pr, z0, task * FALLBACK_LANES, T, W, block, out, stash, zend,
+                  acc)
+    return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
+
+
+@numba.njit(cache=_CACHE, fastmath=_FM)
+def _chunked_fb_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - compiled
+    """:func:`_chunked_fb` with one lane group, in the calling thread. [m/m]"""
+    n = y.shape[0] - k
+    G = FALLBACK_LANES
+    T = (n + (G - 1) * W) // G
+    inv = 1.0 / (k * dx)
+    stash = np.zeros((G, 2))
+    zend = np.empty((G, 4))
+    acc = np.zeros(G)
+    _lanes_fb(y, k, inv, st, pr, z0, 0, T, W, block, out, stash, zend, acc)
+    return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
+
+
+# ---------------------------------------------------------------------------
 # sprung-mass jerk (PSI): sum of the trapezoidal jerk^2 per interval
 # ---------------------------------------------------------------------------
 # The quarter car of :func:`jointride.profiles.jerk.jerk_history`, first-order hold
