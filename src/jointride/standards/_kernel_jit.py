@@ -721,10 +721,12 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
     p0, p1, p2, p3 = pr[0], pr[1], pr[2], pr[3]
     step = T - W
     sbuf = np.empty((TILE, L))  # slopes of the tile
-    kbuf = np.empty((TILE, L))  # block mode: 0.0 where a block starts, then the block sum
-    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, and
-    # the mask (1.0 for the lanes counted in the current step, else 0.0)
-    wk = np.zeros(6 * L)
+    pbuf = np.empty((TILE, L))  # block mode: the running block sum after each step
+    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, the
+    # mask (1.0 for the lanes counted in the current step, else 0.0) and, block mode,
+    # the interval's place in its block, (interval index) % block (an integer, exact)
+    wk = np.zeros(7 * L)
+    fblock = float(block)
     lstart = np.empty(L, dtype=np.int64)  # first counted local step
     fb = np.empty(L, dtype=np.int64)  # first and last block of the lane
     lb = np.empty(L, dtype=np.int64)
@@ -744,6 +746,7 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
             wk[3 * L + j] = 0.0
             lstart[j] = W
         if block > 0:
+            wk[6 * L + j] = float(q % block)
             fb[j] = (q + lstart[j]) // block
             lb[j] = (q + T - 1) // block
             stash[g, 0] = 0.0
@@ -754,13 +757,6 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
             base = (g0 + j) * step + t0
             for t in range(tl):
                 sbuf[t, j] = (y[base + t + k] - y[base + t]) * inv
-            if block > 0:
-                ph = base % block  # (interval index) % block at local step t0
-                for t in range(tl):
-                    kbuf[t, j] = 0.0 if ph == 0 else 1.0
-                    ph += 1
-                    if ph == block:
-                        ph = 0
         # lanes g > 0 are counted from local step W on: split the tile there
         split = W - t0 if t0 <= W < t0 + tl else 0
         for phase in range(2):
@@ -802,10 +798,13 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                         wk[L + j] = n2
                         wk[2 * L + j] = n3
                         wk[3 * L + j] = n4
-                        prev = wk[4 * L + j] if kbuf[t, j] != 0.0 else 0.0
+                        place = wk[6 * L + j]
+                        prev = wk[4 * L + j] if place != 0.0 else 0.0  # 0 at a block start
                         part = prev + wk[5 * L + j] * abs(n1 - n3)
                         wk[4 * L + j] = part
-                        kbuf[t, j] = part
+                        pbuf[t, j] = part
+                        place += 1.0
+                        wk[6 * L + j] = place if place != fblock else 0.0
         if block > 0:
             # read the sums out at the block ends of the tile (interval i ends its
             # block when (i + 1) % block == 0); blocks wholly in a warm-up are skipped
@@ -819,11 +818,11 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                 for t in range(e, tl, block):
                     bb = (i0 + t) // block
                     if bb == fb[j]:
-                        stash[g, 0] += kbuf[t, j]
+                        stash[g, 0] += pbuf[t, j]
                     elif bb == lb[j]:
-                        stash[g, 1] += kbuf[t, j]
+                        stash[g, 1] += pbuf[t, j]
                     else:
-                        out[bb] = kbuf[t, j]
+                        out[bb] = pbuf[t, j]
     for j in range(L):
         g = g0 + j
         for r in range(4):
