@@ -21,6 +21,10 @@ Times (median of R runs after one warm-up run) of
   (``JOINTRIDE_E1926_LANES``), on one core and on all cores, with the load average
   beside each row (re-measured above ``--max-load``), the CPU model, its vector
   features and the library versions;
+* with ``--kernel-table`` (only): the sequential kernel, the LLVM-IR lane kernel and its
+  SIMD fallback in plain numba (``_chunked_fb``, what runs when the IR does not compile),
+  totals and 10 m block sums, interleaved in one process, on one core and on all cores,
+  with the load average before and after each row;
 * with ``--lanes 16,32``: the chunked kernel rebuilt (uncached) with other numbers of
   interleaved lanes (multiples of 4), to choose ``LANES`` on a quiet machine;
 * with ``--against REV``: the chunked kernel of git revision ``REV`` (its
@@ -247,6 +251,75 @@ def lane_table(lanes: list[int], n: int, dx: float, rep: int, max_load: float,
           "load = one-minute load average (uptime) before / after the row.")
 
 
+def kernel_table(n: int, dx: float, rep: int, block: int = 400) -> None:
+    """The chunked E1926 kernels against the sequential one, in this process.
+
+    For 1 thread and for all threads: wall-clock medians of ``rep`` runs of the
+    sequential kernel (``_abs_rate_sum_seq``, ``_abs_rate_block_seq``), the LLVM-IR lane
+    kernel (``_chunked_one`` / ``_chunked``) and the SIMD fallback (``_chunked_fb_one`` /
+    ``_chunked_fb``), each on the total and on blocks of ``block`` intervals, timed in
+    turn within each run; ratios to the sequential kernel of the same run, the largest
+    relative difference to it, and the one-minute load average before / after.
+    """
+    global _ran_parallel
+    y = long_profile(n, dx)
+    st, pr = transition_matrices(dx)
+    base = K._prepare(y, dx, st, pr, initial_state(y, dx))
+    nint = n - base[1]
+    nb = -(-nint // block)
+    jit = _kernel_jit
+    print(f"# E1926 chunked kernels: {n:,} samples at {dx} m ({n * dx / 1000:.0f} km), "
+          f"medians of {rep} interleaved runs, blocks of {block} intervals\n")
+    print("| threads | kernel | threads x lanes | total x sequential | blocks x sequential | "
+          "total M/s | rel. diff. (total, blocks) | load before / after |")
+    print("|---:|---|---|---:|---:|---:|---:|---|")
+    for threads in sorted({1, numba.get_num_threads()}):
+        outs = {key: np.zeros(nb) for key in ("seq", "ir", "fb")}
+
+        def seq_blocks(outs=outs):
+            outs["seq"][:] = 0.0
+            jit._abs_rate_block_seq(*base, block, outs["seq"])
+
+        fns = {("seq", 0): lambda: jit._abs_rate_sum_seq(*base)[0], ("seq", block): seq_blocks}
+        lanes = {}
+        for key, lanes_n, pool, one in (("ir", jit.LANES, jit._chunked, jit._chunked_one),
+                                         ("fb", jit.FALLBACK_LANES, jit._chunked_fb,
+                                          jit._chunked_fb_one)):
+            ntask, w = K.plan_tasks(nint, st, threads, lanes_n)
+            lanes[key] = f"{ntask} x {lanes_n}"
+            for blk in (0, block):
+                def run(key=key, ntask=ntask, w=w, blk=blk, pool=pool, one=one, outs=outs):
+                    out = outs[key] if blk else np.zeros(1)
+                    out[:] = 0.0
+                    if ntask > 1:
+                        return pool(*base, ntask, w, blk, out)
+                    return one(*base, w, blk, out)
+                fns[(key, blk)] = run
+            _ran_parallel = _ran_parallel or ntask > 1
+        want = fns[("seq", 0)]()
+        seq_blocks()
+        diffs = {}
+        for key in ("ir", "fb"):
+            tot = fns[(key, 0)]()
+            fns[(key, block)]()
+            diffs[key] = (abs(tot / want - 1),
+                          float(np.max(np.abs(outs[key] - outs["seq"]) / outs["seq"])))
+        before = load()
+        med = interleaved(fns, rep)
+        after = load()
+        names = {"seq": "sequential", "ir": "LLVM-IR lanes (`_chunked`)",
+                 "fb": "SIMD fallback (`_chunked_fb`)"}
+        for key in ("seq", "ir", "fb"):
+            t0, tb = med[(key, 0)], med[(key, block)]
+            rel = "-" if key == "seq" else f"{diffs[key][0]:.1e}, {diffs[key][1]:.1e}"
+            print(f"| {threads} | {names[key]} | {lanes.get(key, '1 x 1')} | "
+                  f"{med[('seq', 0)] / t0:.2f} | {med[('seq', block)] / tb:.2f} | "
+                  f"{nint / t0 / 1e6:.0f} | {rel} | {before:.1f} / {after:.1f} |", flush=True)
+    print(f"\n{machine()}")
+    print("\nRatios are wall-clock medians measured in the same process; load = one-minute "
+          "load average (os.getloadavg) before / after the row.")
+
+
 def main(argv=None) -> int:
     global _ran_parallel
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -264,12 +337,17 @@ def main(argv=None) -> int:
     ap.add_argument("--max-load", type=float, default=2.5,
                     help="re-measure a lane-table row above this load average")
     ap.add_argument("--tries", type=int, default=3, help="measurements per lane-table row")
+    ap.add_argument("--kernel-table", action="store_true",
+                    help="only the table of the sequential, LLVM-IR and SIMD fallback kernels")
     ap.add_argument("--lane-row", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--threads", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.lane_row:
         print(lane_row(args.samples, args.spacing, args.repeat,
                        args.threads or numba.get_num_threads()))
+        return 0
+    if args.kernel_table:
+        kernel_table(args.samples, args.spacing, args.repeat)
         return 0
     if args.lane_table:
         lane_table([int(v) for v in args.lane_table.split(",") if v.strip()], args.samples,

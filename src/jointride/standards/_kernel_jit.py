@@ -8,6 +8,12 @@ signatures), and cached on disk (unless the lane count is overridden, see
 numba's user cache directory (``NUMBA_CACHE_DIR`` or ``~/.cache/numba``), so a
 read-only site-packages still gets a persistent cache.
 The algorithms and their error analysis are described in :mod:`jointride.standards._kernel`.
+
+The chunked E1926 kernel exists twice: ``_chunked`` / ``_chunked_one``, its lane loop
+written in LLVM IR through numba intrinsics (state in vector registers, the fast one),
+and ``_chunked_fb`` / ``_chunked_fb_one``, the same chunks in plain numba with lane
+arrays that LLVM vectorises, which ``_kernel._run_chunked`` runs when the IR does not
+compile (a numba or llvmlite that changed the intrinsic API).
 """
 
 from __future__ import annotations
