@@ -736,6 +736,8 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
     lstart = np.empty(L, dtype=np.int64)  # first counted local step
     fb = np.empty(L, dtype=np.int64)  # first and last block of the lane
     lb = np.empty(L, dtype=np.int64)
+    nend = np.empty(L, dtype=np.int64)  # local step of the lane's next block end
+    small = block < _SMALL_BLOCK
     for j in range(L):
         g = g0 + j
         q = g * step
@@ -753,6 +755,7 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
             lstart[j] = W
         if block > 0:
             wk[6 * L + j] = float(q % block)
+            nend[j] = block - 1 - q % block
             fb[j] = (q + lstart[j]) // block
             lb[j] = (q + T - 1) // block
             stash[g, 0] = 0.0
@@ -788,6 +791,43 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                         wk[2 * L + j] = n3
                         wk[3 * L + j] = n4
                         wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+            elif not small:
+                # segments of steps after which no lane ends a block but the last
+                t = lo
+                while t < hi:
+                    stop = hi
+                    for j in range(L):
+                        stop = min(stop, nend[j] - t0 + 1)
+                    for tt in range(t, stop):
+                        for j in range(L):
+                            a = wk[j]
+                            b = wk[L + j]
+                            c = wk[2 * L + j]
+                            d = wk[3 * L + j]
+                            s = sbuf[tt, j]
+                            n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                            n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                            n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                            n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                            wk[j] = n1
+                            wk[L + j] = n2
+                            wk[2 * L + j] = n3
+                            wk[3 * L + j] = n4
+                            wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+                    for j in range(L):
+                        if nend[j] == t0 + stop - 1:  # lane j ended a block at stop - 1
+                            if nend[j] >= lstart[j]:  # not wholly in the warm-up
+                                g = g0 + j
+                                bb = (g * step + nend[j]) // block
+                                if bb == fb[j]:
+                                    stash[g, 0] += wk[4 * L + j]
+                                elif bb == lb[j]:
+                                    stash[g, 1] += wk[4 * L + j]
+                                else:
+                                    out[bb] = wk[4 * L + j]
+                            wk[4 * L + j] = 0.0
+                            nend[j] += block
+                    t = stop
             else:
                 for t in range(lo, hi):
                     for j in range(L):
@@ -811,7 +851,7 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                         pbuf[t, j] = part
                         place += 1.0
                         wk[6 * L + j] = place if place != fblock else 0.0
-        if block > 0:
+        if block > 0 and small:
             # read the sums out at the block ends of the tile (interval i ends its
             # block when (i + 1) % block == 0); blocks wholly in a warm-up are skipped
             for j in range(L):
