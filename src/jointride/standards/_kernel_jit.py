@@ -696,10 +696,6 @@ def _chunked_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - com
 # state goes through L1 at each step instead of staying in registers, so this is
 # slower than the IR kernel but still SIMD.  Per lane the arithmetic is the
 # sequential kernel's, operation for operation in the same order (``contract`` only).
-# Block sums: the running block sum of each lane is a lane array too, reset by a
-# select where a block starts, and stored after every step; the sums are read out at
-# the block ends afterwards, so the step loop has no branch and the summation order
-# is that of ``_abs_rate_block_seq`` (0, then the block's rates in turn).
 
 #: Lanes per thread of the fallback kernel: 16 on every CPU (see docs/performance.md). [-]
 FALLBACK_LANES = 16
@@ -713,11 +709,15 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
     step ``W`` on (``g > 0``, started from ``[s, 0, s, 0]``) or from 0 (``g = 0``, from
     ``z0``).  ``block == 0``: ``acc[g]`` gets the lane's sum; ``block > 0``: the sums of
     the blocks owned by the lane go to ``out``, those of its first and last block to
-    ``stash[g]``.  ``zend[g]`` gets the final state.
+    ``stash[g]`` (``block == 1``: every block is owned, written to ``out``).  ``zend[g]``
+    gets the final state.
 
     The lane arrays of the step loop are rows of one array ``wk`` indexed ``r L + j``
     (``L`` a constant): LLVM then sees that they do not overlap and vectorises the loop
-    over the lanes without a run-time overlap test at every step.
+    over the lanes without a run-time overlap test at every step.  Block sums run the
+    totals' loop in segments that end after a step in which some lane ends a block;
+    that lane's sum is then stored and restarted from 0 (the summation order of
+    ``_abs_rate_block_seq``).  ``block == 1`` stores the rates and copies them out.
     """
     L = FALLBACK_LANES
     s00, s01, s02, s03 = st[0, 0], st[0, 1], st[0, 2], st[0, 3]
@@ -727,17 +727,14 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
     p0, p1, p2, p3 = pr[0], pr[1], pr[2], pr[3]
     step = T - W
     sbuf = np.empty((TILE, L))  # slopes of the tile
-    pbuf = np.empty((TILE, L))  # block mode: the running block sum after each step
-    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, the
-    # mask (1.0 for the lanes counted in the current step, else 0.0) and, block mode,
-    # the interval's place in its block, (interval index) % block (an integer, exact)
-    wk = np.zeros(7 * L)
-    fblock = float(block)
+    rbuf = np.empty((TILE, L))  # block == 1: rates of the tile
+    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, and
+    # the mask (1.0 for the lanes counted in the current step, else 0.0)
+    wk = np.zeros(6 * L)
     lstart = np.empty(L, dtype=np.int64)  # first counted local step
+    nend = np.empty(L, dtype=np.int64)  # local step of the lane's next block end
     fb = np.empty(L, dtype=np.int64)  # first and last block of the lane
     lb = np.empty(L, dtype=np.int64)
-    nend = np.empty(L, dtype=np.int64)  # local step of the lane's next block end
-    small = block < _SMALL_BLOCK
     for j in range(L):
         g = g0 + j
         q = g * step
@@ -754,8 +751,7 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
             wk[3 * L + j] = 0.0
             lstart[j] = W
         if block > 0:
-            wk[6 * L + j] = float(q % block)
-            nend[j] = block - 1 - q % block
+            nend[j] = block - 1 - q % block  # interval i ends its block if (i+1) % block == 0
             fb[j] = (q + lstart[j]) // block
             lb[j] = (q + T - 1) // block
             stash[g, 0] = 0.0
@@ -774,7 +770,7 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
             if phase == 1 and t0 + split >= W:
                 for j in range(L):
                     wk[5 * L + j] = 1.0
-            if block == 0:
+            if block == 1:
                 for t in range(lo, hi):
                     for j in range(L):
                         a = wk[j]
@@ -790,30 +786,31 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                         wk[L + j] = n2
                         wk[2 * L + j] = n3
                         wk[3 * L + j] = n4
-                        wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
-            elif not small:
-                # segments of steps after which no lane ends a block but the last
-                t = lo
-                while t < hi:
-                    stop = hi
+                        rbuf[t, j] = abs(n1 - n3)
+                continue
+            t = lo
+            while t < hi:
+                stop = hi  # steps t .. stop-1, no lane ending a block before stop-1
+                if block > 1:
                     for j in range(L):
                         stop = min(stop, nend[j] - t0 + 1)
-                    for tt in range(t, stop):
-                        for j in range(L):
-                            a = wk[j]
-                            b = wk[L + j]
-                            c = wk[2 * L + j]
-                            d = wk[3 * L + j]
-                            s = sbuf[tt, j]
-                            n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
-                            n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
-                            n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
-                            n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
-                            wk[j] = n1
-                            wk[L + j] = n2
-                            wk[2 * L + j] = n3
-                            wk[3 * L + j] = n4
-                            wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+                for tt in range(t, stop):
+                    for j in range(L):
+                        a = wk[j]
+                        b = wk[L + j]
+                        c = wk[2 * L + j]
+                        d = wk[3 * L + j]
+                        s = sbuf[tt, j]
+                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                        wk[j] = n1
+                        wk[L + j] = n2
+                        wk[2 * L + j] = n3
+                        wk[3 * L + j] = n4
+                        wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+                if block > 1:
                     for j in range(L):
                         if nend[j] == t0 + stop - 1:  # lane j ended a block at stop - 1
                             if nend[j] >= lstart[j]:  # not wholly in the warm-up
@@ -827,55 +824,19 @@ def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  #
                                     out[bb] = wk[4 * L + j]
                             wk[4 * L + j] = 0.0
                             nend[j] += block
-                    t = stop
-            else:
-                for t in range(lo, hi):
-                    for j in range(L):
-                        a = wk[j]
-                        b = wk[L + j]
-                        c = wk[2 * L + j]
-                        d = wk[3 * L + j]
-                        s = sbuf[t, j]
-                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
-                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
-                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
-                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
-                        wk[j] = n1
-                        wk[L + j] = n2
-                        wk[2 * L + j] = n3
-                        wk[3 * L + j] = n4
-                        place = wk[6 * L + j]
-                        prev = wk[4 * L + j] if place != 0.0 else 0.0  # 0 at a block start
-                        part = prev + wk[5 * L + j] * abs(n1 - n3)
-                        wk[4 * L + j] = part
-                        pbuf[t, j] = part
-                        place += 1.0
-                        wk[6 * L + j] = place if place != fblock else 0.0
-        if block > 0 and small:
-            # read the sums out at the block ends of the tile (interval i ends its
-            # block when (i + 1) % block == 0); blocks wholly in a warm-up are skipped
+                t = stop
+        if block == 1:  # one interval per block, owned by its lane from lstart on
             for j in range(L):
-                g = g0 + j
-                i0 = g * step + t0  # interval of local step t0
-                first = max(lstart[j] - t0, 0)
-                e = block - 1 - i0 % block
-                if e < first:
-                    e += ((first - e + block - 1) // block) * block
-                for t in range(e, tl, block):
-                    bb = (i0 + t) // block
-                    if bb == fb[j]:
-                        stash[g, 0] += pbuf[t, j]
-                    elif bb == lb[j]:
-                        stash[g, 1] += pbuf[t, j]
-                    else:
-                        out[bb] = pbuf[t, j]
+                o = (g0 + j) * step + t0
+                for t in range(max(lstart[j] - t0, 0), tl):
+                    out[o + t] = rbuf[t, j]
     for j in range(L):
         g = g0 + j
         for r in range(4):
             zend[g, r] = wk[r * L + j]
         if block == 0:
             acc[g] = wk[4 * L + j]
-        elif (g * step + T) % block != 0:
+        elif block > 1 and (g * step + T) % block != 0:
             # pending partial block at the lane end: always the lane's last block
             if lb[j] == fb[j]:
                 stash[g, 0] += wk[4 * L + j]
