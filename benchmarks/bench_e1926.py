@@ -251,45 +251,49 @@ def lane_table(lanes: list[int], n: int, dx: float, rep: int, max_load: float,
           "load = one-minute load average (uptime) before / after the row.")
 
 
-def kernel_table(n: int, dx: float, rep: int, block: int = 400) -> None:
+def kernel_table(n: int, dx: float, rep: int, blocks: tuple[int, ...] = (1, 400)) -> None:
     """The chunked E1926 kernels against the sequential one, in this process.
 
     For 1 thread and for all threads: wall-clock medians of ``rep`` runs of the
     sequential kernel (``_abs_rate_sum_seq``, ``_abs_rate_block_seq``), the LLVM-IR lane
     kernel (``_chunked_one`` / ``_chunked``) and the SIMD fallback (``_chunked_fb_one`` /
-    ``_chunked_fb``), each on the total and on blocks of ``block`` intervals, timed in
-    turn within each run; ratios to the sequential kernel of the same run, the largest
-    relative difference to it, and the one-minute load average before / after.
+    ``_chunked_fb``), each on the total and on blocks of each of ``blocks`` intervals,
+    timed in turn within each run; ratios to the sequential kernel of the same run (the
+    total to its total, block sums to its block sums), the largest relative difference
+    to it (totals; blocks of the last size) and the one-minute load average before / after.
     """
     global _ran_parallel
     y = long_profile(n, dx)
     st, pr = transition_matrices(dx)
     base = K._prepare(y, dx, st, pr, initial_state(y, dx))
     nint = n - base[1]
-    nb = -(-nint // block)
     jit = _kernel_jit
+    kinds = (0, *blocks)
     print(f"# E1926 chunked kernels: {n:,} samples at {dx} m ({n * dx / 1000:.0f} km), "
-          f"medians of {rep} interleaved runs, blocks of {block} intervals\n")
-    print("| threads | kernel | threads x lanes | total x sequential | blocks x sequential | "
-          "total M/s | rel. diff. (total, blocks) | load before / after |")
-    print("|---:|---|---|---:|---:|---:|---:|---|")
+          f"medians of {rep} interleaved runs\n")
+    print("| threads | kernel | threads x lanes | total x sequential | "
+          + " | ".join(f"blocks of {b} x sequential" for b in blocks)
+          + " | total M/s | rel. diff. (total, blocks) | load before / after |")
+    print("|---:|---|---|" + "---:|" * (len(kinds) + 2) + "---|")
     for threads in sorted({1, numba.get_num_threads()}):
-        outs = {key: np.zeros(nb) for key in ("seq", "ir", "fb")}
+        outs = {(key, b): np.zeros(-(-nint // b)) for key in ("seq", "ir", "fb") for b in blocks}
 
-        def seq_blocks(outs=outs):
-            outs["seq"][:] = 0.0
-            jit._abs_rate_block_seq(*base, block, outs["seq"])
+        def seq_run(blk, outs=outs):
+            if blk == 0:
+                return jit._abs_rate_sum_seq(*base)[0]
+            outs[("seq", blk)][:] = 0.0
+            return jit._abs_rate_block_seq(*base, blk, outs[("seq", blk)])
 
-        fns = {("seq", 0): lambda: jit._abs_rate_sum_seq(*base)[0], ("seq", block): seq_blocks}
-        lanes = {}
+        fns = {("seq", blk): (lambda blk=blk: seq_run(blk)) for blk in kinds}
+        lanes = {"seq": "1 x 1"}
         for key, lanes_n, pool, one in (("ir", jit.LANES, jit._chunked, jit._chunked_one),
                                          ("fb", jit.FALLBACK_LANES, jit._chunked_fb,
                                           jit._chunked_fb_one)):
             ntask, w = K.plan_tasks(nint, st, threads, lanes_n)
             lanes[key] = f"{ntask} x {lanes_n}"
-            for blk in (0, block):
+            for blk in kinds:
                 def run(key=key, ntask=ntask, w=w, blk=blk, pool=pool, one=one, outs=outs):
-                    out = outs[key] if blk else np.zeros(1)
+                    out = outs[(key, blk)] if blk else np.zeros(1)
                     out[:] = 0.0
                     if ntask > 1:
                         return pool(*base, ntask, w, blk, out)
@@ -297,24 +301,27 @@ def kernel_table(n: int, dx: float, rep: int, block: int = 400) -> None:
                 fns[(key, blk)] = run
             _ran_parallel = _ran_parallel or ntask > 1
         want = fns[("seq", 0)]()
-        seq_blocks()
+        for blk in blocks:
+            fns[("seq", blk)]()
         diffs = {}
         for key in ("ir", "fb"):
             tot = fns[(key, 0)]()
-            fns[(key, block)]()
-            diffs[key] = (abs(tot / want - 1),
-                          float(np.max(np.abs(outs[key] - outs["seq"]) / outs["seq"])))
+            for blk in blocks:
+                fns[(key, blk)]()
+            last = blocks[-1]
+            diffs[key] = (abs(tot / want - 1), float(np.max(
+                np.abs(outs[(key, last)] - outs[("seq", last)]) / outs[("seq", last)])))
         before = load()
         med = interleaved(fns, rep)
         after = load()
         names = {"seq": "sequential", "ir": "LLVM-IR lanes (`_chunked`)",
                  "fb": "SIMD fallback (`_chunked_fb`)"}
         for key in ("seq", "ir", "fb"):
-            t0, tb = med[(key, 0)], med[(key, block)]
+            ratios = " | ".join(f"{med[('seq', blk)] / med[(key, blk)]:.2f}" for blk in kinds)
             rel = "-" if key == "seq" else f"{diffs[key][0]:.1e}, {diffs[key][1]:.1e}"
-            print(f"| {threads} | {names[key]} | {lanes.get(key, '1 x 1')} | "
-                  f"{med[('seq', 0)] / t0:.2f} | {med[('seq', block)] / tb:.2f} | "
-                  f"{nint / t0 / 1e6:.0f} | {rel} | {before:.1f} / {after:.1f} |", flush=True)
+            print(f"| {threads} | {names[key]} | {lanes[key]} | {ratios} | "
+                  f"{nint / med[(key, 0)] / 1e6:.0f} | {rel} | {before:.1f} / {after:.1f} |",
+                  flush=True)
     print(f"\n{machine()}")
     print("\nRatios are wall-clock medians measured in the same process; load = one-minute "
           "load average (os.getloadavg) before / after the row.")
