@@ -56,3 +56,34 @@ def test_iri_of_a_small_file_imports_no_pandas_numba_or_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_iri_of_a_10_km_file_imports_no_numba(tmp_path):
+    """A 10 km two-channel ERD (400,001 rows, 9 MB: above the old numpy-block limit and
+    above the old kernel threshold of 2^18 intervals) runs without numba, pandas or scipy:
+    below :data:`jointride.standards._kernel.JIT_MIN_INTERVALS` and
+    :data:`jointride.jit.PARSE_CACHED_MIN_BYTES` a cold single-file run is faster without
+    them (docs/performance.md)."""
+    import numpy as np
+
+    from jointride.io import write_erd
+    from jointride.profile import Profile
+
+    rng = np.random.default_rng(7)
+    y = np.cumsum(rng.normal(0.0, 2e-4, (400_001, 2)), axis=0)
+    path = tmp_path / "ten_km.erd"
+    write_erd(Profile(y, 0.025, ["left", "right"]), path)
+    assert path.stat().st_size > 8 << 20
+    code = ("import sys, io, contextlib, json\n"
+            "from jointride.cli import main\n"
+            "buf = io.StringIO()\n"
+            "with contextlib.redirect_stdout(buf):\n"
+            "    try:\n"
+            f"        main(['iri', {str(path)!r}, '--json'])\n"
+            "    except SystemExit as exc:\n"
+            "        assert exc.code in (0, None), exc.code\n"
+            "rec = json.loads(buf.getvalue())\n"
+            "print(sorted(m for m in ('pandas', 'numba', 'scipy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={**__import__('os').environ, "JOINTRIDE_JIT": ""})
+    assert out.stdout.strip() == "[]"

@@ -32,9 +32,13 @@ import numpy as np
 #: Numeric blocks of profile files at least this long are parsed by the compiled
 #: parser even when it must be compiled first. [B]
 PARSE_JIT_MIN_BYTES = 64 << 20
-#: ... at least this long when it is in the disk cache (loading numba and the parser
-#: costs about as much as the reference parser on a few MB). [B]
-PARSE_CACHED_MIN_BYTES = 4 << 20
+#: ... at least this long when it is in the disk cache.  Below, numpy's parser
+#: (:func:`jointride.io.blocks._numpy_block`, about 80 MB/s) costs less than loading numba
+#: and the parser (about 1 s); the bound matches the kernels' own switch
+#: (:data:`jointride.standards._kernel.JIT_MIN_INTERVALS`: 2^21 rows of two columns are
+#: about 48 MB of text), so a file short enough for the numpy kernels is read without
+#: numba too. [B]
+PARSE_CACHED_MIN_BYTES = 48 << 20
 
 _ANNOUNCED: set[str] = set()
 #: Serialises the launches of every parallel (``prange``) kernel of the project across

@@ -47,3 +47,25 @@ def test_numpy_path_equals_the_reference_path(n, ncols, sep, fmt, scale, crlf, s
 def test_anything_but_plain_rows_goes_to_the_reference_path(raw):
     sep = "," if b"," in raw else None
     assert blocks._numpy_block(_reader(raw), 0, len(raw), 2 if sep is None else 3, sep) is None
+
+
+@pytest.mark.parametrize("raw, ncols, sep", [
+    (b"1 2\n   \n3 4", 2, None),     # a line of blanks only
+    (b"1 2\n3 4\n\n5 6", 2, None),   # a blank line inside
+    (b"1 2 3\n4\n5 6", 2, None),     # six fields in three lines, but not two per line
+    (b"1,2,3\n4\n5,6", 2, ","),      # the same with separators
+    (b"1;2\n \n3;4", 2, ";"),        # a line of blanks in a separated block
+    (b"1\n\n2", 1, ";"),             # a blank line in a one-column separated block
+    (b"1\n \n2", 1, ";"),            # a line of blanks in it
+    (b"1-2 3\n4 5", 2, None),        # two numbers run together: one field
+    (b"1.2.3 4\n5 6", 2, None),      # not a number
+    (b"1,2\n3,", 2, ","),            # an empty last field
+])
+def test_misplaced_fields_go_to_the_reference_path(raw, ncols, sep):
+    assert blocks._numpy_block(_reader(raw), 0, len(raw), ncols, sep) is None
+
+
+def test_a_final_line_end_and_leading_blanks_are_read():
+    raw = b"  1.5   -2\n3e-3\t4\n"
+    got = blocks._numpy_block(_reader(raw), 0, len(raw), 2, None)
+    np.testing.assert_array_equal(got, [[1.5, -2.0], [3e-3, 4.0]])

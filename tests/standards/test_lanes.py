@@ -77,11 +77,20 @@ print(K.LANES, abs(got / want - 1))
 def _long_profile(dx: float) -> np.ndarray:
     st, _ = transition_matrices(dx)
     n = 2 * K.LANES * K.MIN_CHUNK_WARMUPS * K.warmup_samples(st) + base_samples(dx) + 13
-    assert n - base_samples(dx) >= K.JIT_MIN_INTERVALS  # the compiled kernel runs
     return random_profile(n, dx, GD0, rng=21)
 
 
-def test_fused_checks_skip_the_scan_and_change_no_bit(monkeypatch):
+@pytest.fixture
+def compiled():
+    """The compiled kernels for every length (a batch's engine): the profiles of these
+    tests are shorter than :data:`K.JIT_MIN_INTERVALS`, where ``auto`` takes numpy."""
+    from jointride.jit import compiled_engine
+
+    with compiled_engine():
+        yield
+
+
+def test_fused_checks_skip_the_scan_and_change_no_bit(monkeypatch, compiled):
     dx = 0.025
     y = _long_profile(dx)
     checked = iri(y.astype(">f8"), dx)  # not native float64: scanned first
@@ -94,7 +103,7 @@ def test_fused_checks_skip_the_scan_and_change_no_bit(monkeypatch):
 
 @pytest.mark.parametrize("value, message", [(np.nan, "dropouts"), (np.inf, "finite values"),
                                             (-np.inf, "finite values")])
-def test_fused_checks_name_the_first_bad_sample(value, message):
+def test_fused_checks_name_the_first_bad_sample(value, message, compiled):
     """A refused sample anywhere, including the warm-up of a chunk (counted by the chunk
     before), a chunk's first interval, the tail and the last sample (which enters only
     the last interval), is reported by its position."""

@@ -239,23 +239,48 @@ def _parser_cached() -> bool:
 
 #: Blocks up to this size that the compiled parser does not read (it is not loaded) are
 #: tried with numpy's text parser before pandas': importing pandas costs 0.3-1.5 s of a
-#: command's start-up, numpy parses about 45 MB/s. [byte]
-NUMPY_BLOCK_MAX = 8 << 20
+#: command's start-up, loading numba and the compiled parser about 1 s; numpy parses
+#: about 80 MB/s (:data:`jointride.jit.PARSE_CACHED_MIN_BYTES` sets where the compiled
+#: parser takes over). [byte]
+NUMPY_BLOCK_MAX = 64 << 20
 #: The bytes a block read by numpy may hold: digits, signs, points, exponents, blanks.
 _PLAIN_NUMERIC = b"0123456789+-.eE \t\n"
 
 
+def _fields_per_line(marks: NDArray, nl: NDArray, per_line: int) -> NDArray | None:
+    """The sorted positions ``marks`` as a ``(rows, per_line)`` table, one row per line,
+    or None when some line does not hold exactly ``per_line`` of them.
+
+    ``nl`` are the positions of the line ends (the block has no final one), so line
+    ``i`` runs from ``nl[i-1] + 1`` to ``nl[i] - 1``: with ``rows * per_line`` marks in
+    all, line ``i`` holds exactly its share when its first mark lies after ``nl[i-1]`` and
+    its last before ``nl[i]``."""
+    rows = nl.size + 1
+    if marks.size != rows * per_line:
+        return None
+    table = marks.reshape(rows, per_line)
+    if per_line and rows > 1 and not ((table[1:, 0] > nl).all()
+                                      and (table[:-1, -1] < nl).all()):
+        return None
+    return table
+
+
 def _numpy_block(handle: io.BufferedReader, start: int, end: int, ncols: int,
                  sep: str | None) -> NDArray | None:
-    """The block ``[start, end)`` by ``numpy.loadtxt``, or None to leave it to pandas.
+    """The block ``[start, end)`` by ``numpy.fromstring``, or None to leave it to pandas.
 
     Only a block of plain decimal numbers is taken: every byte a digit, sign, point,
     exponent letter, blank, line end or ``sep``, CR only before LF, no blank line, every
     row ``ncols`` values.  NaN tokens, empty fields, blank lines (dropout rows),
     trailing separators and every malformed row go to pandas' C parser (the reference
-    path), which reads or names them.  On such a block both parsers round each token
-    correctly to the nearest float64 (tested against the reference path), so the values
-    are the same.
+    path), which reads or names them.  The layout is checked by positions before
+    parsing (:func:`_fields_per_line`): every line holds ``ncols`` runs of non-blank
+    bytes and, with a separator, ``ncols - 1`` separators each lying between two of
+    those runs (so no field is empty: numpy's parser reads an empty field as -1).  The
+    parse must then read every run as one number (numpy's warning on a token it cannot
+    read is an error here) and give ``rows * ncols`` values.  On such a block both
+    parsers round each token correctly to the nearest float64 (tested against the
+    reference path), so the values are the same.
     """
     if end - start > NUMPY_BLOCK_MAX:
         return None
@@ -263,22 +288,37 @@ def _numpy_block(handle: io.BufferedReader, start: int, end: int, ncols: int,
     raw = handle.read(end - start)
     if b"\r" in raw:
         raw = raw.replace(b"\r\n", b"\n")
+    if raw.endswith(b"\n"):
+        raw = raw[:-1]
     extra = sep.encode("ascii") if sep else b""
-    if raw.translate(None, _PLAIN_NUMERIC + extra):
+    if not raw or raw.translate(None, _PLAIN_NUMERIC + extra):
         return None
-    lines = raw.split(b"\n")
-    if any(not line.strip() for line in lines):
-        return None  # a blank line is a row of dropouts for the reference path
+    if sep:
+        seps = np.flatnonzero(np.frombuffer(raw, dtype=np.uint8) == extra[0])
+        raw = raw.replace(extra, b" ")
+    data = np.frombuffer(raw, dtype=np.uint8)
+    nl = np.flatnonzero(data == 10)
+    filled = data > 32  # not a space, tab or line end (the only bytes <= 32 left)
+    runs = np.flatnonzero(filled[1:] & ~filled[:-1]) + 1  # where a non-blank run starts
+    if filled[0]:
+        runs = np.concatenate(([0], runs))
+    table = _fields_per_line(runs, nl, ncols)  # a blank line has no run
+    if table is None:
+        return None
+    if sep:
+        between = _fields_per_line(seps, nl, ncols - 1)
+        if between is None or not ((table[:, :-1] < between).all()
+                                   and (between < table[:, 1:]).all()):
+            return None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            values = np.loadtxt(lines, delimiter=sep, dtype=np.float64, ndmin=2,
-                                comments=None, encoding="latin-1")
-    except (ValueError, UserWarning):
+            values = np.fromstring(raw, dtype=np.float64, sep=" ")
+    except (ValueError, DeprecationWarning):
         return None
-    if values.shape != (len(lines), ncols):
+    if values.size != table.size:
         return None
-    return values
+    return values.reshape(table.shape)
 
 
 class _Bad(Exception):

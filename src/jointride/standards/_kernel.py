@@ -73,9 +73,12 @@ WARMUP_TOL = 2.0**-53
 MAX_WARMUP = 10_000_000
 #: Each lane must cover at least this many warm-up lengths (overhead <= 1/8). [-]
 MIN_CHUNK_WARMUPS = 8
-#: Below this many intervals the numpy path runs unless the compiled kernel is already
-#: loaded in the process: it costs less than compiling, or loading numba and the cache. [-]
-JIT_MIN_INTERVALS = 1 << 18
+#: Below this many intervals the numpy path runs (outside a batch's compiled engine):
+#: a cold ``jointride iri`` on one two-channel file is faster without numba up to about
+#: this length (2^21 intervals, 52 km at 25 mm; loading numba and the cached kernels
+#: costs about 1 s, the numpy path about 40 ns an interval more than the compiled
+#: kernels; measured crossover in docs/performance.md). [-]
+JIT_MIN_INTERVALS = 1 << 21
 #: Steps per block of the numpy path. [-]
 BLOCK = 64
 _FM = {"contract"}
@@ -245,28 +248,119 @@ def _linear_states(phi, b, u, x0, L: int = BLOCK):
     return zs.reshape(nb * L, 4)[:n]
 
 
+@lru_cache(maxsize=32)
+def _output_operators(phi_bytes: bytes, b_bytes: bytes, c_bytes: bytes, m: int, L: int):
+    """Block operators of the output ``C x`` only (see :func:`_linear_output`)."""
+    phi = np.frombuffer(phi_bytes).reshape(4, 4)
+    b = np.frombuffer(b_bytes).reshape(4, m)
+    c = np.frombuffer(c_bytes)
+    pw = np.empty((L + 1, 4, 4))  # PHI^t, t = 0 .. L
+    pw[0] = np.eye(4)
+    for t in range(L):
+        pw[t + 1] = _dot(phi, pw[t])
+    g = np.einsum("tij,jk->tik", pw[:L], b)  # PHI^t B, t = 0 .. L-1       (L, 4, m)
+    h = np.einsum("i,tik->tk", c, g)  # Markov parameters C PHI^t B          (L, m)
+    # one product per block gives both the zero-state outputs y_t = sum_{j<=t} h[t-j] u_j
+    # (columns 0 .. L-1) and the zero-state end state x_L = sum_j PHI^(L-1-j) B u_j (L .. L+3)
+    tg = np.zeros((L, m, L + 4))
+    for j in range(L):
+        tg[j, :, j:L] = h[: L - j].T
+        tg[j, :, L:] = g[L - 1 - j].T
+    tg = np.asfortranarray(tg.reshape(L * m, L + 4))  # column-major: the faster GEMM
+    free = np.einsum("i,tij->jt", c, pw[1:])  # free output C PHI^(t+1) x_start  (4, L)
+    phi_l = pw[L].copy()
+    for arr in (tg, free, phi_l):
+        arr.setflags(write=False)
+    return phi_l, tg, free
+
+
+def _linear_output(phi, b, c, u, x0, L: int = BLOCK):
+    """Outputs ``C x_1 .. C x_n`` of ``x_(i+1) = PHI x_i + B u_i`` from ``x_0``, exactly. [output]
+
+    The same recursion as :func:`_linear_states`, evaluated for one output row ``C``
+    only: per block of ``L`` steps, one matrix product with ``[T | G]`` gives the
+    zero-state outputs (``T``: lower-triangular Toeplitz of the Markov parameters
+    ``C PHI^j B``) and the zero-state end state (``G``: ``PHI^(L-1-j) B``); the block
+    start states follow ``x_(b+1)L = PHI^L x_bL + x_L`` (:func:`_linear_states`, with
+    ``B = I``), and their free response ``C PHI^(t+1) x_bL`` is added by one more product.
+    ``L + 8`` multiply-adds a step instead of the ``4 L + 16`` of all four states; the
+    terms are the recursion's own, only summed in another order (no truncation), so it
+    agrees with the step-by-step recursion to rounding (tests/standards/test_kernel.py).
+
+    Parameters
+    ----------
+    phi : ndarray (4, 4)
+        Transition matrix of one step. [-]
+    b : ndarray (4, m)
+        Input matrix of one step. [-]
+    c : ndarray (4,)
+        Output row. [-]
+    u : ndarray (n, m)
+        Inputs per step.
+    x0 : ndarray (4,)
+        Initial state.
+    L : int
+        Steps per block. [-]
+
+    Returns
+    -------
+    ndarray (n,)
+        ``C x_(i+1)``, the output after step ``i``.
+    """
+    n, m = u.shape
+    if n == 0:
+        return np.empty(0)
+    phi_l, tg, free = _output_operators(
+        np.ascontiguousarray(phi, dtype=np.float64).tobytes(),
+        np.ascontiguousarray(b, dtype=np.float64).tobytes(),
+        np.ascontiguousarray(c, dtype=np.float64).tobytes(),
+        m,
+        L,
+    )
+    nb = -(-n // L)
+    if nb * L == n and u.flags.c_contiguous:
+        up = u.reshape(nb, L * m)
+    else:
+        up = np.zeros((nb * L, m))
+        up[:n] = u
+        up = up.reshape(nb, L * m)
+    ye = up @ tg  # (nb, L + 4): zero-state outputs, then the zero-state end state
+    x = np.asarray(x0, dtype=np.float64)
+    starts = np.empty((nb, 4))
+    starts[0] = x
+    if nb > 1:
+        starts[1:] = _linear_states(phi_l, np.eye(4), ye[:-1, L:], x, L)
+    out = ye[:, :L]
+    out += starts @ free
+    return out.reshape(nb * L)[:n]
+
+
 def _rate_abs_numpy(y, k, dx, st, pr, z0):
-    """``|z1 - z3|`` after each interval by :func:`_linear_states`. [m/m]"""
+    """``|z1 - z3|`` after each interval by :func:`_linear_output`. [m/m]"""
     s = (y[k:] - y[:-k]) * (1.0 / (k * dx))
-    xs = _linear_states(st, pr.reshape(4, 1), s.reshape(-1, 1), z0)
-    return np.abs(xs[:, 0] - xs[:, 2])
+    r = _linear_output(st, pr.reshape(4, 1), _RATE_ROW, s.reshape(-1, 1), z0)
+    return np.abs(r, out=r)
+
+
+#: The suspension rate ``z1 - z3`` as an output row of the Golden Car's state. [-]
+_RATE_ROW = np.array([1.0, 0.0, -1.0, 0.0])
 
 
 def _jerk_sq_numpy(z, dt, phi, f0, f1, c, d, e, x0, start):
-    """``sum_{i >= start} (jp^2 + jm^2) / 2`` by :func:`_linear_states`. [m^2/s^6]"""
+    """``sum_{i >= start} (jp^2 + jm^2) / 2`` by :func:`_linear_output`. [m^2/s^6]"""
     n = z.shape[0] - 1
     if start >= n:
         return 0.0
     r = (z[1:] - z[:-1]) / dt
     u = np.stack([z[:-1], r], axis=1)
-    xs = _linear_states(phi, np.stack([f0, f1], axis=1), u, x0)
-    x_start = np.empty((n, 4))
-    x_start[0] = x0
-    x_start[1:] = xs[:-1]
+    cx = _linear_output(phi, np.stack([f0, f1], axis=1), c, u, x0)  # C x after each step
+    cx_start = np.empty(n)
+    cx_start[0] = float(np.dot(c, x0))
+    cx_start[1:] = cx[:-1]
     sl = slice(start, n)
     er = e * r[sl]
-    jp = x_start[sl] @ c + d * z[:-1][sl] + er
-    jm = xs[sl] @ c + d * z[1:][sl] + er
+    jp = cx_start[sl] + d * z[:-1][sl] + er
+    jm = cx[sl] + d * z[1:][sl] + er
     return 0.5 * float(np.sum(jp * jp) + np.sum(jm * jm))
 
 
@@ -462,7 +556,7 @@ def abs_rate_block_sums(
     if not _use_jit(n, engine, lambda: (_jit()._abs_rate_block_seq, seq_args)):
         if n > 0:
             rate = _rate_abs_numpy(y, k, dx, st, pr, z0)
-            out[:] = np.add.reduceat(rate, np.arange(0, n, block))
+            out[:] = rate if block == 1 else np.add.reduceat(rate, np.arange(0, n, block))
         return out
     jit = _jit()
     ntask, w = plan_tasks(n, st, threads) if fast and n > 0 else (0, 0)
