@@ -12,7 +12,9 @@ Regenerate after an intended change of output with::
 
 (``FAULT_DETECTOR_CASES`` below lists the cases that run the fault detector, whose
 output changes on purpose; with ``JOINTRIDE_REGEN_GOLDEN=faults`` only those are
-rewritten.)
+rewritten.  ``JOINTRIDE_REGEN_GOLDEN=rounding`` rewrites a case only when its output has
+the same structure, keys and strings and every number that changed moved by at most
+:data:`ROUNDING` relative: a change of summation order, never of results.)
 """
 
 from __future__ import annotations
@@ -76,6 +78,26 @@ CASES: dict[str, list[str]] = {
 #: The cases whose output changes on purpose when the fault detector changes
 #: (regenerate them with ``JOINTRIDE_REGEN_GOLDEN=faults``).
 FAULT_DETECTOR_CASES = ["faults", "faults-sections", "faults-no-model-us", "grind-faults"]
+#: Largest relative change of a number that ``JOINTRIDE_REGEN_GOLDEN=rounding`` accepts
+#: (a few hundred roundings of float64). [-]
+ROUNDING = 1e-12
+
+
+def rounding_only(old: object, new: object, where: str = "") -> list[str]:
+    """Where ``new`` differs from ``old`` by more than rounding (empty: rounding only)."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        if list(old) != list(new):
+            return [f"{where}: keys {list(old)} -> {list(new)}"]
+        return [p for k in old for p in rounding_only(old[k], new[k], f"{where}.{k}")]
+    if isinstance(old, list) and isinstance(new, list):
+        if len(old) != len(new):
+            return [f"{where}: {len(old)} -> {len(new)} items"]
+        return [p for i, (a, b) in enumerate(zip(old, new, strict=True))
+                for p in rounding_only(a, b, f"{where}[{i}]")]
+    if (isinstance(old, float) and isinstance(new, float) and old != new
+            and abs(new - old) <= ROUNDING * max(abs(old), abs(new))):
+        return []
+    return [] if old == new and type(old) is type(new) else [f"{where}: {old!r} -> {new!r}"]
 
 
 def normalise(text: str) -> str:
@@ -98,11 +120,28 @@ def test_golden_json(name: str) -> None:
     path = GOLDEN / f"{name}.json"
     text = run(CASES[name])
     regen = os.environ.get("JOINTRIDE_REGEN_GOLDEN", "")
-    if regen == "1" or (regen == "faults" and name in FAULT_DETECTOR_CASES) or not path.exists():
+    if regen == "rounding" and path.exists():
+        import json
+
+        moved = rounding_only(json.loads(path.read_text(encoding="utf-8")), json.loads(text))
+        assert not moved, f"more than rounding changed: {moved[:5]}"
+    if (regen in ("1", "rounding") or (regen == "faults" and name in FAULT_DETECTOR_CASES)
+            or not path.exists()):
         if not regen:
             pytest.fail(f"no golden output {path.name}: record it with JOINTRIDE_REGEN_GOLDEN=1")
         path.write_text(text, encoding="utf-8")
     assert text == path.read_text(encoding="utf-8"), f"jointride {' '.join(CASES[name])} --json"
+
+
+def test_rounding_only_tells_rounding_from_results() -> None:
+    old = {"iri_m_per_km": 1.25, "n": 3, "code": "ok", "xs": [0.1, 2.0]}
+    assert rounding_only(old, {**old, "iri_m_per_km": 1.25 * (1 + 3e-16)}) == []
+    assert rounding_only(old, {**old, "xs": [0.1 + 2e-17, 2.0]}) == []
+    assert rounding_only(old, {**old, "iri_m_per_km": 1.25 * (1 + 1e-9)})  # a result moved
+    assert rounding_only(old, {**old, "n": 4})  # integers are exact
+    assert rounding_only(old, {**old, "code": "ko"})
+    assert rounding_only(old, {**old, "xs": [0.1]})
+    assert rounding_only(old, {"n": 3, "iri_m_per_km": 1.25, "code": "ok", "xs": [0.1, 2.0]})
 
 
 def test_regenerate_names_cases() -> None:

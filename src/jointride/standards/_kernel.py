@@ -351,17 +351,26 @@ def _jerk_sq_numpy(z, dt, phi, f0, f1, c, d, e, x0, start):
     n = z.shape[0] - 1
     if start >= n:
         return 0.0
-    r = (z[1:] - z[:-1]) / dt
-    u = np.stack([z[:-1], r], axis=1)
+    u = np.empty((n, 2))  # the inputs (z[i], r[i]) of each step
+    u[:, 0] = z[:-1]
+    r = u[:, 1]
+    np.subtract(z[1:], z[:-1], out=r)
+    r /= dt
     cx = _linear_output(phi, np.stack([f0, f1], axis=1), c, u, x0)  # C x after each step
-    cx_start = np.empty(n)
-    cx_start[0] = float(np.dot(c, x0))
-    cx_start[1:] = cx[:-1]
     sl = slice(start, n)
+    zd = d * z[start:]
+    jp = np.empty(n - start)  # C x at the start of each counted step, then the jerk
+    jp[0] = float(np.dot(c, x0)) if start == 0 else cx[start - 1]
+    jp[1:] = cx[start : n - 1]
+    jp += zd[:-1]
     er = e * r[sl]
-    jp = cx_start[sl] + d * z[:-1][sl] + er
-    jm = cx[sl] + d * z[1:][sl] + er
-    return 0.5 * float(np.sum(jp * jp) + np.sum(jm * jm))
+    jp += er
+    jm = cx[sl]  # the jerk at the end of each counted step (cx is not used again)
+    jm += zd[1:]
+    jm += er
+    np.multiply(jp, jp, out=jp)
+    np.multiply(jm, jm, out=jm)
+    return 0.5 * float(np.sum(jp) + np.sum(jm))
 
 
 # ---------------------------------------------------------------------------
