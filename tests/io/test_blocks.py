@@ -69,3 +69,32 @@ def test_a_final_line_end_and_leading_blanks_are_read():
     raw = b"  1.5   -2\n3e-3\t4\n"
     got = blocks._numpy_block(_reader(raw), 0, len(raw), 2, None)
     np.testing.assert_array_equal(got, [[1.5, -2.0], [3e-3, 4.0]])
+
+
+@settings(max_examples=300, deadline=None)
+@given(n=st.integers(1, 12), ncols=st.integers(1, 3), sep=st.sampled_from([None, ",", ";"]),
+       edits=st.lists(st.tuples(st.integers(0, 10**6),
+                                st.sampled_from(["", " ", "  ", "\n", "\n\n", ",", ";", ", ,",
+                                                 "-", "+", ".", "e", "E", "1", "\t", "\r\n",
+                                                 " \n ", "0.5"])),
+                      min_size=1, max_size=4),
+       seed=st.integers(0, 2**32 - 1))
+def test_a_mutated_block_is_read_as_the_reference_reads_it_or_refused(n, ncols, sep, edits,
+                                                                       seed):
+    """Whatever is inserted or removed, the numpy path either leaves the block to the
+    reference path (None) or gives exactly the reference path's values: never a number
+    of its own (numpy's own parser reads an empty field as -1)."""
+    vals = np.random.default_rng(seed).normal(scale=10.0, size=(n, ncols))
+    text = "\n".join((sep or " ").join("%.6g" % v for v in row) for row in vals)
+    for pos, piece in edits:
+        p = pos % (len(text) + 1)
+        if piece == "":  # delete one character
+            text = text[:p] + text[p + 1:]
+        else:
+            text = text[:p] + piece + text[p:]
+    raw = text.encode()
+    got = blocks._numpy_block(_reader(raw), 0, len(raw), ncols, sep)
+    if got is None:
+        return
+    ref = blocks._pandas_block("x.csv", _reader(raw), 0, len(raw), 1, ncols, sep, False)
+    np.testing.assert_array_equal(got, ref)
