@@ -423,12 +423,14 @@ def test_e1926_rtol_covers_rounding_bound(dx):
 
 @pytest.mark.parametrize("dx", [0.005, 0.025, 0.3])
 def test_chunked_around_threshold(dx):
-    """Just below (sequential) and above (chunked) the real threshold, vs sequential."""
+    """Just below (sequential) and above (one lane group) the real thresholds, below two
+    groups (still one) and above (two), vs sequential."""
     st, pr = transition_matrices(dx)
     w = K.warmup_samples(st)
     k = base_samples(dx)
+    n_one = K.LANES * K.ONE_GROUP_MIN_WARMUPS * w + k
     n_thr = K.LANES * K.MIN_CHUNK_WARMUPS * w + k
-    sizes = ((n_thr - 1, 0), (n_thr + 5, 1), (2 * n_thr + 999, 2))
+    sizes = ((n_one - 1, 0), (n_one + 5, 1), (2 * n_thr - k - 1, 1), (2 * n_thr + 999, 2))
     if dx < 0.01:  # 9 M samples per lane group: keep the suite quick
         sizes = sizes[1:2]
     rng = np.random.default_rng(5)
@@ -653,7 +655,7 @@ def test_jerk_chunked_around_threshold(dx, vehicle):
     for n, tasks in sizes:
         y = _brownian(n, dx, 5, grade=0.01)
         model = _jerk_model(y, dx, vehicle)
-        assert K.plan_tasks(n - 1, phi, 2)[0] == tasks
+        assert K.plan_tasks(n - 1, phi, 2, one_group=K.MIN_CHUNK_WARMUPS)[0] == tasks
         for start in (0, n // 3):
             want, cnt = _jerk_loop_sum(model, start)
             got, cnt2 = _jerk_sum(model, start=start, threads=2, engine="jit")

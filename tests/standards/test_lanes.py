@@ -144,8 +144,8 @@ def test_chunked_jerk_kernel_with_its_own_lanes(threads):
     n = threads * jit.JERK_LANES * K.MIN_CHUNK_WARMUPS * w + 14
     y = random_profile(n, dx, GD0, rng=4)
     model = _jerk_setup(y, dx, 80.0 / 3.6, "liu-wang")
-    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES)[0] == threads
-    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES + 1)[0] < threads
+    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES, K.MIN_CHUNK_WARMUPS)[0] == threads
+    assert K.plan_tasks(n - 1, phi, threads, jit.JERK_LANES + 1, K.MIN_CHUNK_WARMUPS)[0] < threads
     got, cnt = K.jerk_square_sum(*model, start=7, threads=threads, engine="jit")
     want, cnt2 = K.jerk_square_sum(*model, start=7, fast=False, engine="jit")
     assert cnt == cnt2 == n - 1 - 7

@@ -71,8 +71,14 @@ TILE = 256
 WARMUP_TOL = 2.0**-53
 #: Longest warm-up accepted before falling back to the sequential kernel. [-]
 MAX_WARMUP = 10_000_000
-#: Each lane must cover at least this many warm-up lengths (overhead <= 1/8). [-]
+#: With more than one lane group (threads), each lane must cover at least this many
+#: warm-up lengths (overhead <= 1/8; a parallel launch costs more than a short profile). [-]
 MIN_CHUNK_WARMUPS = 8
+#: One lane group (in the calling thread) runs from this many warm-up lengths per lane:
+#: the lanes' extra work is then at most ``(LANES - 1) / LANES`` of the profile, and the
+#: 4-lane E1926 kernel was measured 1.1x the sequential one at 4.3 warm-ups (1.5 km at
+#: 25 mm), 1.3x at 2 km, 1.6x at 4 km on one AMD EPYC (Zen 1) core (docs/performance.md). [-]
+ONE_GROUP_MIN_WARMUPS = 1
 #: Below this many intervals the numpy path runs (outside a batch's compiled engine):
 #: a cold ``jointride iri`` on one two-channel file is faster without numba up to about
 #: this length (2^21 intervals, 52 km at 25 mm; loading numba and the cached kernels
@@ -428,11 +434,12 @@ def warmup_samples(st, tol: float = WARMUP_TOL) -> int:
 
 
 def plan_tasks(n_intervals: int, st, threads: int | None = None,
-               lanes: int | None = None) -> tuple[int, int]:
+               lanes: int | None = None, one_group: int | None = None) -> tuple[int, int]:
     """Number of lane groups (threads) and warm-up for the fast path; ``(0, W)`` = sequential.
 
-    The fast path needs every one of the ``ntask * LANES`` chunks to be at least
-    :data:`MIN_CHUNK_WARMUPS` warm-up lengths long.
+    Several groups need every one of the ``ntask * LANES`` chunks to be at least
+    :data:`MIN_CHUNK_WARMUPS` warm-up lengths long; one group (the calling thread), at
+    least ``one_group`` (:data:`ONE_GROUP_MIN_WARMUPS`) warm-up lengths.
 
     Parameters
     ----------
@@ -445,6 +452,10 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None,
     lanes : int, optional
         Lanes per group; default ``LANES`` (the E1926 kernel's; the jerk kernel passes
         ``JERK_LANES``).
+    one_group : int, optional
+        Warm-up lengths per lane from which one group runs; default
+        :data:`ONE_GROUP_MIN_WARMUPS` (the jerk kernel, which always launches the thread
+        pool, passes :data:`MIN_CHUNK_WARMUPS`).
 
     Returns
     -------
@@ -460,6 +471,9 @@ def plan_tasks(n_intervals: int, st, threads: int | None = None,
         threads = numba.get_num_threads()
     per = _jit().LANES if lanes is None else int(lanes)
     ntask = min(int(threads), n_intervals // (per * MIN_CHUNK_WARMUPS * w))
+    one = ONE_GROUP_MIN_WARMUPS if one_group is None else int(one_group)
+    if ntask <= 0 and threads >= 1 and n_intervals >= per * one * w:
+        ntask = 1
     return max(ntask, 0), w
 
 
@@ -718,8 +732,8 @@ def jerk_square_sum(
     if not _use_jit(n, engine, lambda: (_jit()._jerk_sq_seq, (*args, start))):
         return _jerk_sq_numpy(*args, start), count
     jit = _jit()
-    ntask, w = (plan_tasks(n, phi, threads, _jit().JERK_LANES) if fast and count > 0
-                else (0, 0))
+    ntask, w = (plan_tasks(n, phi, threads, _jit().JERK_LANES, MIN_CHUNK_WARMUPS)
+                if fast and count > 0 else (0, 0))
     if ntask == 0:
         announce_compile(jit._jerk_sq_seq, "jerk", (*args, start))
         return jit._jerk_sq_seq(*args, start), count
