@@ -85,7 +85,7 @@ def test_a_mutated_block_is_read_as_the_reference_reads_it_or_refused(n, ncols, 
     reference path (None) or gives exactly the reference path's values: never a number
     of its own (numpy's own parser reads an empty field as -1)."""
     vals = np.random.default_rng(seed).normal(scale=10.0, size=(n, ncols))
-    text = "\n".join((sep or " ").join("%.6g" % v for v in row) for row in vals)
+    text = "\n".join((sep or " ").join(f"{v:.6g}" for v in row) for row in vals)
     for pos, piece in edits:
         p = pos % (len(text) + 1)
         if piece == "":  # delete one character
