@@ -37,19 +37,22 @@ sums agree with the plain recursion to ~1e-13 relative (tested to 1e-9).
 Small work (numpy path)
 -----------------------
 Below :data:`JIT_MIN_INTERVALS` intervals (a rule that depends on the length
-only, so a batch's workers and a serial run give the same bits), the
-same recursion runs as an exact blocked
-state-space evaluation in numpy (:func:`_linear_states`): blocks of
-:data:`BLOCK` steps, the zero-state response inside a block by one matrix product
-with the block-Toeplitz matrix of ``PHI^j B``, and the block-start states by the
-recursion ``x_(b+1)L = PHI^L x_bL + (zero-state response at L)``.  This is the
-recursion itself with a different summation order (no truncation, no
-approximation), so it agrees with the sequential kernel to rounding; it needs no
-compilation and no numba import, which keeps a first call or a small CLI call
-fast.  The compiled kernels are compiled for the argument types of the call only,
-when first needed, and cached on disk (:mod:`jointride.standards._kernel_jit`); a one-time
-compilation is announced on stderr.  ``JOINTRIDE_JIT=0`` (``1``) forces the numpy
-path (the compiled kernels).
+only, so a batch's workers and a serial run give the same bits; a batch of many
+files takes the compiled kernels for every file, :mod:`jointride.batch.run`), the
+same recursion runs as an exact blocked state-space evaluation in numpy
+(:func:`_linear_output`): blocks of :data:`BLOCK` steps, the zero-state outputs and
+end state of a block by one matrix product with the Toeplitz matrix of the Markov
+parameters ``C PHI^j B`` (only the output row ``C`` that is summed: ``z1 - z3`` for
+E1926, the jerk row for the PSI), the block-start states by the recursion
+``x_(b+1)L = PHI^L x_bL + (zero-state end state)`` (:func:`_linear_states`), and
+their free response added by a second product.  This is the recursion itself with a
+different summation order (no truncation, no approximation), so it agrees with the
+sequential kernel to rounding (about 1e-15 relative on a 25 km profile); it needs no
+compilation and no numba import, which keeps a first call or a cold command on a
+file of up to about 50 km fast.  The compiled kernels are compiled for the argument
+types of the call only, when first needed, and cached on disk
+(:mod:`jointride.standards._kernel_jit`); a one-time compilation is announced on
+stderr.  ``JOINTRIDE_JIT=0`` (``1``) forces the numpy path (the compiled kernels).
 """
 
 from __future__ import annotations
