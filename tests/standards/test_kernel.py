@@ -791,3 +791,31 @@ def test_chunked_kernel_that_does_not_compile_falls_back(monkeypatch, capsys, th
                                                         engine="jit"))
     err = capsys.readouterr().err
     assert err.count("does not compile with this numba") == 1, err
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=hst.sampled_from([1, 2, K.BLOCK - 1, K.BLOCK, K.BLOCK + 1, 3 * K.BLOCK + 5,
+                          2 * K.BLOCK * K.BLOCK + 3 * K.BLOCK + 7]),
+       dx=hst.sampled_from([0.025, 0.1, 0.3]), two_inputs=hst.booleans(),
+       seed=hst.integers(0, 2**32 - 1))
+def test_numpy_output_row_equals_the_recursion(n, dx, two_inputs, seed):
+    """The output-row path (``_linear_output``) against the step-by-step recursion in
+    plain Python, for lengths below, at and above one block and past the recursive
+    block-start solution (more than 2 L blocks): ``C x_(i+1)`` for ``C = [1, 0, -1, 0]``
+    (the suspension rate of E1926) and a random row."""
+    rng = np.random.default_rng(seed)
+    stm, prv = transition_matrices(dx)
+    b = np.stack([prv, rng.normal(size=4) * 0.01], axis=1) if two_inputs else prv.reshape(4, 1)
+    u = rng.normal(size=(n, b.shape[1]))
+    x0 = rng.normal(size=4)
+    for c in (np.array([1.0, 0.0, -1.0, 0.0]), rng.normal(size=4)):
+        want = np.empty(n)
+        x = x0.copy()
+        for i in range(n):
+            x = stm @ x + b @ u[i]
+            want[i] = c @ x
+        got = K._linear_output(stm, b, c, u, x0)
+        # O(1) states, inputs and gains: each output is a sum of terms that the two orders
+        # round differently, a few hundred roundings of O(1) at most here
+        scale = np.abs(c).sum() * (1.0 + np.abs(want).max())
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
