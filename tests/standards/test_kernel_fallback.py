@@ -174,18 +174,23 @@ def test_fallback_failing_too_leaves_the_sequential_kernel(ir_fails, profiles, m
     assert err[1].endswith("using the sequential kernel (same results, slower)")
 
 
-def test_profile_too_short_for_the_fallback_lanes_runs_sequential(ir_fails, profiles):
-    if JIT.LANES >= JIT.FALLBACK_LANES:
-        pytest.skip("the IR kernel has as many lanes as the fallback on this CPU")
-    # long enough for one group of the IR kernel's lanes, not for FALLBACK_LANES lanes
+@pytest.mark.parametrize("below", [True, False])
+def test_one_fallback_group_from_its_own_length(ir_fails, profiles, below):
+    # one group of the fallback's 16 lanes needs FALLBACK_ONE_GROUP_WARMUPS warm-ups a
+    # lane; just below, the IR kernel's plan has a group but the sequential kernel runs
     st, _ = transition_matrices(DX)
-    n = (JIT.LANES + JIT.FALLBACK_LANES) // 2 * K.MIN_CHUNK_WARMUPS * K.warmup_samples(st)
+    n = JIT.FALLBACK_LANES * K.FALLBACK_ONE_GROUP_WARMUPS * K.warmup_samples(st) - below
     y = profiles["contiguous"][: n + base_samples(DX)]
     assert K.plan_tasks(n, st, 1)[0] == 1
-    assert K.plan_tasks(n, st, 1, JIT.FALLBACK_LANES)[0] == 0
-    assert _fallback(y, 1) == _sequential(y)
-    assert ir_fails["_chunked_fb_one"].calls == 0
-    assert ir_fails["_abs_rate_sum_seq"].calls == 1
+    got = _fallback(y, 2)
+    if below:
+        assert got == _sequential(y)  # the same kernel: the same bits
+        assert ir_fails["_abs_rate_sum_seq"].calls == 1
+    else:
+        assert got == pytest.approx(_sequential(y), rel=RTOL)
+        assert ir_fails["_abs_rate_sum_seq"].calls == 0
+    assert ir_fails["_chunked_fb_one"].calls == (0 if below else 1)
+    assert ir_fails["_chunked_fb"].calls == 0  # one group: in the calling thread
     assert len(K._CHUNKED_UNAVAILABLE) == 1  # the fallback is not marked as broken
 
 

@@ -594,6 +594,10 @@ def abs_rate_block_sums(
     return out
 
 
+#: One lane group of the SIMD fallback kernel runs from this many warm-up lengths per lane
+#: (its 16 lanes: 22 km at 25 mm); measured on one AMD EPYC (Zen 1) core 0.62-0.88x the
+#: sequential kernel at 2, 1.04x at 4, 1.05-1.15x at 8 (docs/performance.md). [-]
+FALLBACK_ONE_GROUP_WARMUPS = 4
 #: Why the chunked E1926 kernels could not be compiled on this install, in the order of
 #: :func:`_chunked_kernels`: with one entry the LLVM-IR kernels failed and the SIMD
 #: fallback runs in their place, with two the sequential kernel runs.
@@ -626,9 +630,9 @@ def _run_chunked(base: tuple, ntask: int, w: int, block: int, out: Any,
     future numba or llvmlite could change: a failure to compile them (a ``NumbaError``,
     raised before any data is touched) costs speed, never a result. The SIMD fallback
     (:func:`jointride.standards._kernel_jit._chunked_fb`, plain numba) then runs, with
-    the same chunks and warm-up (``ntask`` lowered if its lane groups are longer than the
-    profile allows, :data:`MIN_CHUNK_WARMUPS`), and if it fails too, the sequential
-    kernel. Each failure is reported once on stderr with the kernel that now runs.
+    the same chunks and warm-up (the lane groups planned again for its lanes,
+    :func:`plan_tasks` with :data:`FALLBACK_ONE_GROUP_WARMUPS`), and if it fails too,
+    the sequential kernel. Each failure is reported once on stderr with the kernel that now runs.
     Kernels do not raise at run time (no bounds checks), so nothing else is caught here.
     """
     from contextlib import nullcontext
@@ -640,8 +644,8 @@ def _run_chunked(base: tuple, ntask: int, w: int, block: int, out: Any,
     n = base[0].shape[0] - base[1]
     while len(_CHUNKED_UNAVAILABLE) < len(kernels):
         name, lanes, pooled, one = kernels[len(_CHUNKED_UNAVAILABLE)]
-        if lanes != jit.LANES:  # the plan was made for LANES lanes a group
-            ntask = min(ntask, n // (lanes * MIN_CHUNK_WARMUPS * w))
+        if lanes != jit.LANES:  # the plan was made for the IR kernel's lanes
+            ntask = plan_tasks(n, base[3], ntask, lanes, FALLBACK_ONE_GROUP_WARMUPS)[0]
             if ntask < 1:
                 return None
         pool = ntask > 1 if parallel is None else parallel
