@@ -595,8 +595,9 @@ def abs_rate_block_sums(
 
 
 #: One lane group of the SIMD fallback kernel runs from this many warm-up lengths per lane
-#: (its 16 lanes: 22 km at 25 mm); measured on one AMD EPYC (Zen 1) core 0.62-0.88x the
-#: sequential kernel at 2, 1.04x at 4, 1.05-1.15x at 8 (docs/performance.md). [-]
+#: (its 16 lanes: 22 km at 25 mm); measured on one AMD EPYC (Zen 1) core: 0.62x the
+#: sequential kernel at 1, 0.86-0.88x at 2, 1.04-1.05x at 4, 1.05-1.15x at 8
+#: (docs/performance.md). [-]
 FALLBACK_ONE_GROUP_WARMUPS = 4
 #: Why the chunked E1926 kernels could not be compiled on this install, in the order of
 #: :func:`_chunked_kernels`: with one entry the LLVM-IR kernels failed and the SIMD
