@@ -8,6 +8,12 @@ signatures), and cached on disk (unless the lane count is overridden, see
 numba's user cache directory (``NUMBA_CACHE_DIR`` or ``~/.cache/numba``), so a
 read-only site-packages still gets a persistent cache.
 The algorithms and their error analysis are described in :mod:`jointride.standards._kernel`.
+
+The chunked E1926 kernel exists twice: ``_chunked`` / ``_chunked_one``, its lane loop
+written in LLVM IR through numba intrinsics (state in vector registers, the fast one),
+and ``_chunked_fb`` / ``_chunked_fb_one``, the same chunks in plain numba with lane
+arrays that LLVM vectorises, which ``_kernel._run_chunked`` runs when the IR does not
+compile (a numba or llvmlite that changed the intrinsic API).
 """
 
 from __future__ import annotations
@@ -676,6 +682,195 @@ def _chunked_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - com
     zend = np.empty((G, 4))
     acc = np.zeros(G)
     _lanes(y, k, inv, st, pr, z0, 0, T, W, block, out, stash, zend, acc)
+    return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
+
+
+# ---------------------------------------------------------------------------
+# the SIMD fallback of the chunked kernels: lane arrays in plain numba
+# ---------------------------------------------------------------------------
+# Runs when the LLVM-IR kernels above do not compile (a numba or llvmlite that changed
+# the intrinsic API): no intrinsic, no hand-written IR, only numba itself.  The same
+# chunks, warm-up and finish as ``_chunked`` (``_chunked_finish`` is shared), with
+# FALLBACK_LANES lanes per thread whose state lives in small arrays updated by a loop
+# over the lanes that LLVM vectorises (as the jerk kernel's ``_jerk_lanes``): the
+# state goes through L1 at each step instead of staying in registers, so this is
+# slower than the IR kernel but still SIMD.  Per lane the arithmetic is the
+# sequential kernel's, operation for operation in the same order (``contract`` only).
+
+#: Lanes per thread of the fallback kernel: 16 on every CPU (see docs/performance.md). [-]
+FALLBACK_LANES = 16
+
+
+@numba.njit(cache=_CACHE, fastmath=_FM)
+def _lanes_fb(y, k, inv, st, pr, z0, g0, T, W, block, out, stash, zend, acc):  # pragma: no cover
+    """:func:`_lanes` with lane arrays: lanes ``g0 .. g0+FALLBACK_LANES-1``, same outputs.
+
+    Lane ``g`` simulates ``T`` intervals from ``q = g (T-W)`` and counts them from local
+    step ``W`` on (``g > 0``, started from ``[s, 0, s, 0]``) or from 0 (``g = 0``, from
+    ``z0``).  ``block == 0``: ``acc[g]`` gets the lane's sum; ``block > 0``: the sums of
+    the blocks owned by the lane go to ``out``, those of its first and last block to
+    ``stash[g]`` (``block == 1``: every block is owned, written to ``out``).  ``zend[g]``
+    gets the final state.
+
+    The lane arrays of the step loop are rows of one array ``wk`` indexed ``r L + j``
+    (``L`` a constant): LLVM then sees that they do not overlap and vectorises the loop
+    over the lanes without a run-time overlap test at every step.  Block sums run the
+    totals' loop in segments that end after a step in which some lane ends a block;
+    that lane's sum is then stored and restarted from 0 (the summation order of
+    ``_abs_rate_block_seq``).  ``block == 1`` stores the rates and copies them out.
+    """
+    L = FALLBACK_LANES
+    s00, s01, s02, s03 = st[0, 0], st[0, 1], st[0, 2], st[0, 3]
+    s10, s11, s12, s13 = st[1, 0], st[1, 1], st[1, 2], st[1, 3]
+    s20, s21, s22, s23 = st[2, 0], st[2, 1], st[2, 2], st[2, 3]
+    s30, s31, s32, s33 = st[3, 0], st[3, 1], st[3, 2], st[3, 3]
+    p0, p1, p2, p3 = pr[0], pr[1], pr[2], pr[3]
+    step = T - W
+    sbuf = np.empty((TILE, L))  # slopes of the tile
+    rbuf = np.empty((TILE, L))  # block == 1: rates of the tile
+    # rows of wk: the state z1 .. z4, the lane sums (block 0) or running block sums, and
+    # the mask (1.0 for the lanes counted in the current step, else 0.0)
+    wk = np.zeros(6 * L)
+    lstart = np.empty(L, dtype=np.int64)  # first counted local step
+    nend = np.empty(L, dtype=np.int64)  # local step of the lane's next block end
+    fb = np.empty(L, dtype=np.int64)  # first and last block of the lane
+    lb = np.empty(L, dtype=np.int64)
+    for j in range(L):
+        g = g0 + j
+        q = g * step
+        if g == 0:
+            for r in range(4):
+                wk[r * L + j] = z0[r]
+            wk[5 * L + j] = 1.0
+            lstart[j] = 0
+        else:
+            sl = (y[q + k] - y[q]) * inv
+            wk[j] = sl
+            wk[L + j] = 0.0
+            wk[2 * L + j] = sl
+            wk[3 * L + j] = 0.0
+            lstart[j] = W
+        if block > 0:
+            nend[j] = block - 1 - q % block  # interval i ends its block if (i+1) % block == 0
+            fb[j] = (q + lstart[j]) // block
+            lb[j] = (q + T - 1) // block
+            stash[g, 0] = 0.0
+            stash[g, 1] = 0.0
+    for t0 in range(0, T, TILE):
+        tl = min(TILE, T - t0)
+        for j in range(L):
+            base = (g0 + j) * step + t0
+            for t in range(tl):
+                sbuf[t, j] = (y[base + t + k] - y[base + t]) * inv
+        # lanes g > 0 are counted from local step W on: split the tile there
+        split = W - t0 if t0 <= W < t0 + tl else 0
+        for phase in range(2):
+            lo = 0 if phase == 0 else split
+            hi = split if phase == 0 else tl
+            if phase == 1 and t0 + split >= W:
+                for j in range(L):
+                    wk[5 * L + j] = 1.0
+            if block == 1:
+                for t in range(lo, hi):
+                    for j in range(L):
+                        a = wk[j]
+                        b = wk[L + j]
+                        c = wk[2 * L + j]
+                        d = wk[3 * L + j]
+                        s = sbuf[t, j]
+                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                        wk[j] = n1
+                        wk[L + j] = n2
+                        wk[2 * L + j] = n3
+                        wk[3 * L + j] = n4
+                        rbuf[t, j] = abs(n1 - n3)
+                continue
+            t = lo
+            while t < hi:
+                stop = hi  # steps t .. stop-1, no lane ending a block before stop-1
+                if block > 1:
+                    for j in range(L):
+                        stop = min(stop, nend[j] - t0 + 1)
+                for tt in range(t, stop):
+                    for j in range(L):
+                        a = wk[j]
+                        b = wk[L + j]
+                        c = wk[2 * L + j]
+                        d = wk[3 * L + j]
+                        s = sbuf[tt, j]
+                        n1 = s00 * a + s01 * b + s02 * c + s03 * d + p0 * s
+                        n2 = s10 * a + s11 * b + s12 * c + s13 * d + p1 * s
+                        n3 = s20 * a + s21 * b + s22 * c + s23 * d + p2 * s
+                        n4 = s30 * a + s31 * b + s32 * c + s33 * d + p3 * s
+                        wk[j] = n1
+                        wk[L + j] = n2
+                        wk[2 * L + j] = n3
+                        wk[3 * L + j] = n4
+                        wk[4 * L + j] += wk[5 * L + j] * abs(n1 - n3)
+                if block > 1:
+                    for j in range(L):
+                        if nend[j] == t0 + stop - 1:  # lane j ended a block at stop - 1
+                            if nend[j] >= lstart[j]:  # not wholly in the warm-up
+                                g = g0 + j
+                                bb = (g * step + nend[j]) // block
+                                if bb == fb[j]:
+                                    stash[g, 0] += wk[4 * L + j]
+                                elif bb == lb[j]:
+                                    stash[g, 1] += wk[4 * L + j]
+                                else:
+                                    out[bb] = wk[4 * L + j]
+                            wk[4 * L + j] = 0.0
+                            nend[j] += block
+                t = stop
+        if block == 1:  # one interval per block, owned by its lane from lstart on
+            for j in range(L):
+                o = (g0 + j) * step + t0
+                for t in range(max(lstart[j] - t0, 0), tl):
+                    out[o + t] = rbuf[t, j]
+    for j in range(L):
+        g = g0 + j
+        for r in range(4):
+            zend[g, r] = wk[r * L + j]
+        if block == 0:
+            acc[g] = wk[4 * L + j]
+        elif block > 1 and (g * step + T) % block != 0:
+            # pending partial block at the lane end: always the lane's last block
+            if lb[j] == fb[j]:
+                stash[g, 0] += wk[4 * L + j]
+            else:
+                stash[g, 1] += wk[4 * L + j]
+
+
+@numba.njit(cache=_CACHE, parallel=True, fastmath=_FM)
+def _chunked_fb(y, k, dx, st, pr, z0, ntask, W, block, out):  # pragma: no cover - compiled
+    """:func:`_chunked` on ``ntask * FALLBACK_LANES`` lanes of :func:`_lanes_fb`. [m/m]"""
+    n = y.shape[0] - k
+    G = ntask * FALLBACK_LANES
+    T = (n + (G - 1) * W) // G
+    inv = 1.0 / (k * dx)
+    stash = np.zeros((G, 2))
+    zend = np.empty((G, 4))
+    acc = np.zeros(G)
+    for task in prange(ntask):
+        _lanes_fb(y, k, inv, st, pr, z0, task * FALLBACK_LANES, T, W, block, out, stash, zend,
+                  acc)
+    return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
+
+
+@numba.njit(cache=_CACHE, fastmath=_FM)
+def _chunked_fb_one(y, k, dx, st, pr, z0, W, block, out):  # pragma: no cover - compiled
+    """:func:`_chunked_fb` with one lane group, in the calling thread. [m/m]"""
+    n = y.shape[0] - k
+    G = FALLBACK_LANES
+    T = (n + (G - 1) * W) // G
+    inv = 1.0 / (k * dx)
+    stash = np.zeros((G, 2))
+    zend = np.empty((G, 4))
+    acc = np.zeros(G)
+    _lanes_fb(y, k, inv, st, pr, z0, 0, T, W, block, out, stash, zend, acc)
     return _chunked_finish(y, k, st, pr, inv, G, T, W, block, out, stash, zend, acc)
 
 
