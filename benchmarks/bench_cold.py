@@ -115,7 +115,8 @@ def main() -> None:
                         wall, cpu, _err = timed(*case)
                         res[name].append((wall, cpu))
                 load1 = os.getloadavg()[0]
-                print(f"\n{km:g} km, {n:,} samples x 2 channels, {path.stat().st_size / 1e6:.1f} MB;"
+                size = path.stat().st_size / 1e6
+                print(f"\n{km:g} km, {n:,} samples x 2 channels, {size:.1f} MB;"
                       f" medians of {args.repeat}; load {load0:.1f} / {load1:.1f}")
                 ref = statistics.median(w for w, _ in res["fortran"]) if "fortran" in res else None
                 print("\n| case | wall [s] | CPU [s] | x Fortran (wall) | imported |")

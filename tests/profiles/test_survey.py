@@ -200,9 +200,8 @@ def test_long_profile_survey_and_explanation_are_linear():
     from jointride.profiles.jerk import jerk_psi
 
     dx = 0.025
-    # warm-up: compiled kernels and caches are not the profile's memory. The 10 km profile
-    # takes the compiled kernels (>= 2^18 intervals) and the 300 m one the numpy path, so
-    # the kernels are loaded first: without it, run alone, their loading was in the peak
+    # warm-up: compiled kernels and caches are not the profile's memory (both profiles take
+    # the numpy path below 2^21 intervals; the fault detector's kernels are compiled)
     warm_up(quiet=True)
     w, wj, _ = _long_profile(300.0, dx, np.random.default_rng(1))
     explain_faults(w, dx, fault_survey(w, dx, joints=wj, slab_length=4.5))
@@ -214,9 +213,11 @@ def test_long_profile_survey_and_explanation_are_linear():
     ex = explain_faults(y, dx, sv)
     _, peak_explain = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    # memory: a few copies of the 3.2 MB channel (measured 5.0x and 4.4x)
+    # memory: a few copies of the 3.2 MB channel (measured 5.0x and 8.2x, the explanation's
+    # PSI on the numpy path: the rates, the jerk outputs and the GEMM's input live at once;
+    # 4.4x on the compiled kernels)
     assert peak_survey < 8 * y.nbytes
-    assert peak_explain < 6 * y.nbytes
+    assert peak_explain < 10 * y.nbytes
     # the survey finds the steps it was given (noise 0.05 mm, roughness class A: the
     # median error measured 0.35 mm)
     ok = np.isfinite(sv.faults)

@@ -819,3 +819,19 @@ def test_numpy_output_row_equals_the_recursion(n, dx, two_inputs, seed):
         # round differently, a few hundred roundings of O(1) at most here
         scale = np.abs(c).sum() * (1.0 + np.abs(want).max())
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+
+
+def test_numpy_jerk_in_slabs_equals_the_sequential_kernel(monkeypatch):
+    """The numpy jerk path forms and squares the jerk a slab at a time: with slabs of three
+    blocks, many slab edges, with and without a skipped start, against the compiled
+    sequential kernel (same tolerance as the whole-array path)."""
+    monkeypatch.setattr(K, "_FREE_ROWS", 3)
+    dx = 0.1
+    y = _brownian(20_000, dx, 9, grade=0.01)
+    model = _jerk_model(y, dx, "golden-car")
+    for start in (0, 1, 191, 192, 193, 7_777):
+        want, cnt = _jerk_loop_sum(model, start)
+        got, cnt2 = K.jerk_square_sum(*model, start=start, engine="numpy")
+        assert cnt2 == cnt
+        tol = _jerk_rel_tol(model, start, chunked=False)
+        assert got == pytest.approx(want, rel=tol, abs=0.0)

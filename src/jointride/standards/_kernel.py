@@ -327,21 +327,33 @@ def _linear_output(phi, b, c, u, x0, L: int = BLOCK):
         L,
     )
     nb = -(-n // L)
-    if nb * L == n and u.flags.c_contiguous:
-        up = u.reshape(nb, L * m)
-    else:
-        up = np.zeros((nb * L, m))
-        up[:n] = u
-        up = up.reshape(nb, L * m)
-    ye = up @ tg  # (nb, L + 4): zero-state outputs, then the zero-state end state
+    full = n // L
+    # the complete blocks are a view of u; only the last, partial one is padded
+    u = np.ascontiguousarray(u)
+    head = u[: full * L].reshape(full, L * m)
+    toe, ends_op = tg[:, :L], tg[:, L:]
+    out = np.empty((nb, L))  # zero-state outputs, then the outputs
+    ends = np.empty((nb, 4))  # zero-state end state of each block
+    if full:
+        np.matmul(head, toe, out=out[:full])
+        np.matmul(head, ends_op, out=ends[:full])
+    if full < nb:
+        tail = np.zeros((1, L * m))
+        tail[0, : (n - full * L) * m] = u[full * L :].ravel()
+        out[full:] = tail @ toe
+        ends[full:] = tail @ ends_op
     x = np.asarray(x0, dtype=np.float64)
     starts = np.empty((nb, 4))
     starts[0] = x
     if nb > 1:
-        starts[1:] = _linear_states(phi_l, np.eye(4), ye[:-1, L:], x, L)
-    out = ye[:, :L]
-    out += starts @ free
+        starts[1:] = _linear_states(phi_l, np.eye(4), ends[:-1], x, L)
+    for a in range(0, nb, _FREE_ROWS):  # the free response, a slab at a time (memory)
+        out[a : a + _FREE_ROWS] += starts[a : a + _FREE_ROWS] @ free
     return out.reshape(nb * L)[:n]
+
+
+#: Blocks whose free response :func:`_linear_output` adds at a time. [-]
+_FREE_ROWS = 4096
 
 
 def _rate_abs_numpy(y, k, dx, st, pr, z0):
@@ -356,30 +368,41 @@ _RATE_ROW = np.array([1.0, 0.0, -1.0, 0.0])
 
 
 def _jerk_sq_numpy(z, dt, phi, f0, f1, c, d, e, x0, start):
-    """``sum_{i >= start} (jp^2 + jm^2) / 2`` by :func:`_linear_output`. [m^2/s^6]"""
+    """``sum_{i >= start} (jp^2 + jm^2) / 2`` by :func:`_linear_output`. [m^2/s^6]
+
+    The jerk at both ends of each step is formed and squared a slab of
+    :data:`_FREE_ROWS` blocks at a time (two profile-length arrays live at most: the
+    rates and the outputs ``C x``, besides the GEMM's input)."""
     n = z.shape[0] - 1
     if start >= n:
         return 0.0
+    r = np.subtract(z[1:], z[:-1])
+    r /= dt
     u = np.empty((n, 2))  # the inputs (z[i], r[i]) of each step
     u[:, 0] = z[:-1]
-    r = u[:, 1]
-    np.subtract(z[1:], z[:-1], out=r)
-    r /= dt
+    u[:, 1] = r
     cx = _linear_output(phi, np.stack([f0, f1], axis=1), c, u, x0)  # C x after each step
-    sl = slice(start, n)
-    zd = d * z[start:]
-    jp = np.empty(n - start)  # C x at the start of each counted step, then the jerk
-    jp[0] = float(np.dot(c, x0)) if start == 0 else cx[start - 1]
-    jp[1:] = cx[start : n - 1]
-    jp += zd[:-1]
-    er = e * r[sl]
-    jp += er
-    jm = cx[sl]  # the jerk at the end of each counted step (cx is not used again)
-    jm += zd[1:]
-    jm += er
-    np.multiply(jp, jp, out=jp)
-    np.multiply(jm, jm, out=jm)
-    return 0.5 * float(np.sum(jp) + np.sum(jm))
+    del u
+    prev = float(np.dot(c, x0)) if start == 0 else float(cx[start - 1])
+    slab = _FREE_ROWS * BLOCK
+    total = 0.0
+    for a in range(start, n, slab):
+        b = min(a + slab, n)
+        er = e * r[a:b]
+        jp = np.empty(b - a)  # C x at the start of each step, then the jerk there
+        jp[0] = prev
+        jp[1:] = cx[a : b - 1]
+        jp += d * z[a:b]
+        jp += er
+        nxt = float(cx[b - 1])  # C x at the start of the next slab's first step
+        jm = cx[a:b]  # the jerk at the end of each step (this slab of cx is not used again)
+        jm += d * z[a + 1 : b + 1]
+        jm += er
+        prev = nxt
+        np.multiply(jp, jp, out=jp)
+        np.multiply(jm, jm, out=jm)
+        total += float(np.sum(jp) + np.sum(jm))
+    return 0.5 * total
 
 
 # ---------------------------------------------------------------------------
