@@ -36,7 +36,16 @@ from __future__ import annotations
 
 from ..atomic import atomic_write_bytes, atomic_write_text
 from ..units import json_ready
-from .backends import connect, default_workers, limit_threads, run_chunk, run_one
+from .backends import (
+    auto_workers,
+    connect,
+    default_workers,
+    estimate_file_seconds,
+    limit_threads,
+    pick_workers,
+    run_chunk,
+    run_one,
+)
 from .outputs import dumps_json, write_frame_csv, write_json
 from .progress import Progress
 from .results import (
@@ -72,13 +81,16 @@ __all__ = [
     "WritingParquet",
     "atomic_write_bytes",
     "atomic_write_text",
+    "auto_workers",
     "check_input_file",
     "connect",
     "default_workers",
     "dumps_json",
+    "estimate_file_seconds",
     "iter_results",
     "json_ready",
     "limit_threads",
+    "pick_workers",
     "process_files",
     "run_chunk",
     "run_one",

@@ -8,6 +8,7 @@ with every exception caught at the file boundary.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -105,7 +106,46 @@ def run_chunk(func: Callable[[str], Any], paths: Sequence[str],
     if "threadpoolctl" in sys.modules:  # BLAS loaded since the first call (scipy.linalg)
         with contextlib.suppress(Exception):
             sys.modules["threadpoolctl"].threadpool_limits(limits=1)
-    return [run_one(func, p, catch) for p in paths]
+    stages = getattr(func, "stages", None)
+    split = stages() if stages is not None and len(paths) > 1 else None
+    if split is None:
+        return [run_one(func, p, catch) for p in paths]
+    return _run_pipelined(split[0], split[1], paths, catch)
+
+
+def _run_pipelined(compute: Callable[[str], Any], store: Callable[[str, Any], Any],
+                   paths: Sequence[str], catch: tuple[type[BaseException], ...],
+                   ) -> list[FileResult]:
+    """:func:`run_one` of ``store(p, compute(p))`` on each path, each file's ``store``
+    (its outputs written and fsync'ed) in a thread while the next file is computed.
+
+    The results are those of the plain loop: an error in either stage marks its file
+    failed with that error (the other files go on); every ``store`` has finished when
+    this returns.
+    """
+    from concurrent.futures import Future, ThreadPoolExecutor
+
+    results: list[FileResult] = []
+
+    def settle(i: int, fut: Future) -> None:
+        try:
+            results[i].value = fut.result()
+        except catch as exc:  # as run_one would record it
+            results[i] = FileResult(results[i].path, False, None, _reason(exc), _type_name(exc))
+
+    pending: tuple[int, Future] | None = None
+    with ThreadPoolExecutor(1, thread_name_prefix="jointride-store") as writer:
+        for p in paths:
+            res = run_one(compute, p, catch)
+            if pending is not None:
+                settle(*pending)
+                pending = None
+            results.append(res)
+            if res.ok:
+                pending = (len(results) - 1, writer.submit(store, p, res.value))
+        if pending is not None:
+            settle(*pending)
+    return results
 
 
 def default_workers() -> int:
@@ -126,8 +166,139 @@ def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
 
+#: Measured start-up cost of a worker pool over running in this process, on the
+#: reference machine (2-core AMD EPYC Zen 1 VM, files' bytecode compiled, see
+#: docs/performance.md "Batches on this CPU"): the fork server's start and its imports
+#: (0.30 s), the tasks' round trips and the last results' wait (0.05 s).  A worker's own
+#: imports and kernel loading (1.5 s) are not in it: this process pays them too when it
+#: runs the files itself. [s]
+POOL_START_S = 0.35
+
+#: Time of one file's analysis per MB of profile text, compiled kernels, one core
+#: (``iri`` with the default report on 1 km two-channel ERD files: 40 ms per 0.88 MB
+#: with its Parquet part, reference machine). [s/MB]
+FILE_S_PER_MB = 0.045
+
+#: Time of one file's analysis that does not grow with its size (open, sniff, tables). [s]
+FILE_S_FIXED = 0.005
+
+#: A pool is chosen only when its estimated time, start-up counted this many times, is
+#: still shorter than running in this process: an estimate from file sizes is rough
+#: (other commands, compressed files, a busy machine).
+POOL_MARGIN = 2.0
+
+
+def estimate_file_seconds(size_bytes: int) -> float:
+    """Estimated time of one file of a batch from its size, one core. [s]
+
+    ``FILE_S_FIXED + FILE_S_PER_MB * size / 1e6``: the measured cost of ``iri`` on the
+    reference machine (:data:`FILE_S_PER_MB`, :data:`FILE_S_FIXED`).
+
+    Parameters
+    ----------
+    size_bytes : int
+        File size (0 for a file that cannot be read: it fails fast). [bytes]
+
+    Returns
+    -------
+    float
+        Estimated time. [s]
+
+    Examples
+    --------
+    >>> round(estimate_file_seconds(880_000), 4)
+    0.0446
+    """
+    return FILE_S_FIXED + FILE_S_PER_MB * max(0, int(size_bytes)) / 1e6
+
+
+def pick_workers(sizes_bytes: Sequence[int], cores: int, *,
+                 start_s: float = POOL_START_S, margin: float = POOL_MARGIN) -> int:
+    """Worker processes for a batch: a pool only where it beats this process by a margin.
+
+    With ``n`` workers the batch takes about ``start_s + max_w(sum of its files' times)``
+    (files dealt out in order, largest share ``ceil(k / n)`` files of the mean time),
+    in this process ``sum of the files' times`` (:func:`estimate_file_seconds` of each
+    size).  The count chosen is the ``n <= min(cores, files)`` with the shortest time,
+    where a pool's start-up is counted ``margin`` times; ``1`` (this process) unless a
+    pool saves more than that.  On the reference machine: 4 files of 1 km take
+    0.18 s in this process and would save 0.09 s on 2 workers against 0.35 s of
+    start-up, so 1; 40 and 200 files of 1 km (1.8 s, 8.9 s) take 2.
+
+    Parameters
+    ----------
+    sizes_bytes : sequence of int
+        The input files' sizes. [bytes]
+    cores : int
+        Cores available (:func:`default_workers`).
+    start_s : float
+        A pool's start-up cost (:data:`POOL_START_S`). [s]
+    margin : float
+        Factor on ``start_s`` (:data:`POOL_MARGIN`).
+
+    Returns
+    -------
+    int
+        Between 1 and ``max(1, min(cores, len(sizes_bytes)))``.
+
+    Examples
+    --------
+    >>> pick_workers([880_000] * 4, cores=2), pick_workers([880_000] * 200, cores=2)
+    (1, 2)
+    """
+    n_files = len(sizes_bytes)
+    times = [estimate_file_seconds(b) for b in sizes_bytes]
+    total = sum(times)
+    best, best_t = 1, total
+    for n in range(2, max(1, min(int(cores), n_files)) + 1):
+        share = math.ceil(n_files / n) * (total / n_files)
+        t = margin * start_s + share
+        if t < best_t:
+            best, best_t = n, t
+    return best
+
+
+def auto_workers(paths: Sequence[str | os.PathLike], cores: int | None = None) -> int:
+    """The default worker count of the many-file commands, from the files' sizes.
+
+    :func:`pick_workers` on the sizes of ``paths`` (a file that cannot be stat'ed counts
+    as empty: it fails at once) and the cores of :func:`default_workers`.
+
+    Parameters
+    ----------
+    paths : sequence of path-like
+        The input files.
+    cores : int, optional
+        Cores to use at most [default: :func:`default_workers`].
+
+    Returns
+    -------
+    int
+        Worker processes, at least 1.
+    """
+    sizes = []
+    for p in paths:
+        try:
+            sizes.append(os.stat(p).st_size)
+        except (OSError, ValueError, TypeError):
+            sizes.append(0)
+    return pick_workers(sizes, default_workers() if cores is None else cores)
+
+
 def _chunks(paths: list[str], size: int) -> list[list[str]]:
     return [paths[i:i + size] for i in range(0, len(paths), size)]
+
+
+def _guided_chunks(paths: list[str], workers: int, largest: int = 16) -> list[list[str]]:
+    """Tasks that shrink as the batch runs: each a quarter of the remaining files per
+    worker, at most ``largest``, at least 1, so the last tasks are single files and both
+    workers finish together (the tail of a batch is one file's time, not one task's)."""
+    out, i, n = [], 0, len(paths)
+    while i < n:
+        size = max(1, min(largest, -(-(n - i) // (4 * max(1, workers)))))
+        out.append(paths[i:i + size])
+        i += size
+    return out
 
 
 def _default_chunksize(n: int, workers: int) -> int:
@@ -166,6 +337,15 @@ def _iter_serial(paths: list[str], func: Callable[[str], Any],
 
 _FORKSERVER_READY = False
 
+#: Modules the fork server imports once, so that every worker forked from it starts with
+#: them loaded instead of importing them itself (about 1.0 s of CPU per worker for the
+#: file commands: numpy, pandas, pyarrow, numba and the readers and reports).  A module
+#: that cannot be imported is skipped (multiprocessing's preload ignores ImportError).
+#: numba is imported but no kernel is compiled or run there: its threads would not
+#: survive the fork.
+WORKER_PRELOAD = ("jointride.batch", "numpy", "pandas", "pyarrow", "pyarrow.parquet",
+                  "numba", "jointride.jobs", "jointride.io", "jointride.profiles.reports")
+
 
 def _mp_context() -> Any:
     """Worker processes forked from a clean server process, or spawned where there is none.
@@ -184,7 +364,7 @@ def _mp_context() -> Any:
     if not _FORKSERVER_READY:
         from multiprocessing import forkserver
 
-        ctx.set_forkserver_preload(["jointride.batch"])
+        ctx.set_forkserver_preload(list(WORKER_PRELOAD))
         saved = {k: os.environ.get(k) for k in THREAD_ENV}
         os.environ.update({k: "1" for k in THREAD_ENV})
         try:
@@ -211,8 +391,9 @@ def _pool_works(pool: Any) -> bool:
         return False
 
 
-def _iter_pool(paths: list[str], func: Callable[[str], Any], workers: int, chunksize: int,
-               catch: tuple[type[BaseException], ...]) -> Iterator[FileResult]:
+def _iter_pool(paths: list[str], func: Callable[[str], Any], workers: int,
+               chunksize: int | None, catch: tuple[type[BaseException], ...],
+               ) -> Iterator[FileResult]:
     import concurrent.futures as cf
     from concurrent.futures.process import BrokenProcessPool
 
@@ -221,8 +402,10 @@ def _iter_pool(paths: list[str], func: Callable[[str], Any], workers: int, chunk
     def new_pool() -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(workers, mp_context=ctx, initializer=limit_threads)
 
-    chunks = _chunks(paths, chunksize)
-    window = 2 * workers
+    chunks = _guided_chunks(paths, workers) if chunksize is None else _chunks(paths, chunksize)
+    # Tasks in flight: results are yielded in input order, so a worker that finished its
+    # task early must find queued ones (small tasks at the end: more of them).
+    window = 4 * workers
     pool = new_pool()
     futures: dict[int, cf.Future] = {}
     next_submit = next_yield = 0

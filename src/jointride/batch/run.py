@@ -13,7 +13,6 @@ from typing import Any
 
 from ..errors import InputError
 from .backends import (
-    _default_chunksize,
     _iter_dask,
     _iter_pool,
     _iter_serial,
@@ -69,6 +68,14 @@ class _Compiled:
         with compiled_engine():
             return self.func(path)
 
+    def stages(self) -> tuple[Callable[[str], Any], Callable[[str, Any], Any]] | None:
+        """``func``'s stages (:meth:`WritingParquet.stages`), its first one compiled."""
+        inner = getattr(self.func, "stages", None)
+        if inner is None:
+            return None
+        compute, store = inner()
+        return _Compiled(compute), store
+
 
 def iter_results(
     paths: Iterable[str | os.PathLike],
@@ -97,7 +104,8 @@ def iter_results(
         runs on that cluster instead (``workers`` is ignored).  A client given is not
         closed; one made from an address is.
     chunksize : int, optional
-        Files per task [default: up to 16, about 8 tasks per worker].
+        Files per task [default: tasks that shrink as the batch runs, each a quarter of
+        the remaining files per worker, from at most 16 down to 1 at the end].
     catch : sequence of exception types
         Errors that mark the file as bad [default: every ``Exception``].
     skip : callable, optional
@@ -134,8 +142,7 @@ def iter_results(
         if n == 1:
             runner = _iter_serial(todo, func, catch_t)
         else:
-            runner = _iter_pool(todo, func, n, chunksize or _default_chunksize(len(todo), n),
-                                catch_t)
+            runner = _iter_pool(todo, func, n, chunksize, catch_t)
     try:
         todo_set = set(todo) if len(todo) != len(items) else None
         for p in items:

@@ -101,7 +101,38 @@ class WritingParquet:
 
     def __call__(self, path: str) -> Any:
         """Run the job on ``path``, then write its Parquet parts; returns its output."""
-        out = self.job(path)
+        return self.store(path, self.job(path))
+
+    def stages(self) -> tuple[Callable[[str], Any], Callable[[str, Any], Any]]:
+        """The two halves of a call: the job (``path -> output``) and :meth:`store`.
+
+        :func:`jointride.batch.run_chunk` runs them as a pipeline in a worker: a file's
+        parts are written (and fsync'ed, a few milliseconds of waiting on the disk)
+        while the next file of the task is analysed.
+
+        Returns
+        -------
+        tuple of callable
+            ``(job, store)``; ``store(path, job(path))`` is ``self(path)``.
+        """
+        return self.job, self.store
+
+    def store(self, path: str, out: Any) -> Any:
+        """Write the Parquet parts of ``out`` (the job's output for ``path``); returns it.
+
+        Parameters
+        ----------
+        path : str
+            The input file.
+        out : Any
+            What the job returned; only a :class:`FileOutput` has parts to write.
+
+        Returns
+        -------
+        Any
+            ``out``, with :attr:`FileOutput.parquet` set (``""`` or why the parts were
+            not written) and, unless ``keep_tables``, its tables dropped.
+        """
         if isinstance(out, FileOutput):
             try:
                 self.sink.write(path, out.tables)

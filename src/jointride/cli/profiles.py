@@ -151,8 +151,9 @@ def batch_options(func: Any) -> Any:
     """
     opts = [
         click.option("--workers", type=click.IntRange(min=1), default=None, metavar="N",
-                     help="Worker processes for the files [default: all cores, at most one "
-                     "per 4 files; 1 = in this process]."),
+                     help="Worker processes for the files [default: from the files' sizes, "
+                     "up to all cores when a pool saves more than its start-up; "
+                     "1 = in this process]."),
         click.option("--scheduler", default=None, metavar="ADDRESS",
                      help="Run the files on this Dask cluster (tcp://host:port, as "
                      "'dask scheduler' prints); needs jointride[dask]."),
@@ -180,10 +181,10 @@ def _job_options(job: Any) -> str:
                  if f.name not in skip})
 
 
-def _auto_workers(n_files: int) -> int:
-    from ..batch import default_workers
+def _auto_workers(files: tuple[str, ...]) -> int:
+    from ..batch import auto_workers
 
-    return max(1, min(default_workers(), n_files // 4))
+    return auto_workers(files)
 
 
 def _drive(
@@ -225,7 +226,7 @@ def _drive(
                    len(files), quiet, xlsx, pdf)
     try:
         job = out.open(job)
-        n_workers = _auto_workers(len(files)) if workers is None else workers
+        n_workers = _auto_workers(files) if workers is None else workers
         skip = out.sink.done if (resume and out.sink is not None) else None
         run = out.runner(job, client is None and n_workers > 1)
         for res in iter_results(files, run, workers=n_workers, scheduler=client, skip=skip):
