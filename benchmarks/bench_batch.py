@@ -18,6 +18,12 @@ warm-up run on a few files first fills the compiled-kernel cache.  Prints files/
 of ERD text, the ratios against the goals, and the machine (CPU, cores, numpy and the
 BLAS threadpools from threadpoolctl).
 
+``--baseline-src DIR`` times every configuration also with the package sources in
+``DIR`` (e.g. the ``src`` of a ``git worktree`` of another commit), the two trees run
+alternately, so a change in the machine's load falls on both; the table then has a
+column per tree and the ratios are given for each.  The load average (1 minute) is
+printed before and after each configuration.
+
 ``--command`` times another many-file command on the same files instead of ``iri``
 (e.g. ``--command psd``, ``--command profilograph``, ``--command "straightedge
 --threshold 3mm"``, ``--command "grind --threshold 2.5m/km"``): the same driver, so the
@@ -26,7 +32,7 @@ same 1 -> 2 worker speed-up is expected where the analysis, not start-up, domina
 Usage::
 
     PYTHONPATH=src .venv/bin/python benchmarks/bench_batch.py [--files N] [--repeat R]
-        [--length M] [--no-dask] [--command "psd"]
+        [--length M] [--no-dask] [--command "psd"] [--baseline-src OTHER/src]
 """
 
 from __future__ import annotations
@@ -94,6 +100,19 @@ def _timed(cmd: list[str], env: dict[str, str]) -> float:
     return dt
 
 
+#: Files of the warm-up run: a batch of this many runs on the compiled kernels
+#: (jointride.batch.COMPILED_MIN_FILES), so their cache is filled before the timing.
+COMPILED_MIN = 8
+
+
+def _load() -> str:
+    """The 1-minute load average, or "?" where the OS has none."""
+    try:
+        return f"{os.getloadavg()[0]:.2f}"
+    except OSError:
+        return "?"
+
+
 def machine() -> list[str]:
     """CPU model, cores, Python, numpy, and the BLAS/OpenMP threadpools."""
     lines = [describe()]
@@ -116,6 +135,8 @@ def main() -> None:
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask cluster run")
     ap.add_argument("--command", default="iri",
                     help="the command and its options [default: iri]")
+    ap.add_argument("--baseline-src", default=None, metavar="DIR",
+                    help="also time the package sources in DIR, alternately")
     ap.add_argument("--parse-child", nargs=2, metavar=("LIST", "WORKERS"),
                     help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -148,10 +169,19 @@ def main() -> None:
         def iri(*extra: str) -> list[str]:
             return [*cli, *paths, "--parquet", str(out), "--quiet", *extra]
 
-        _timed([*cli, *paths[:4], "--workers", "1", "--quiet"], env)  # compile/cache kernels
+        trees = {"this tree": env}
+        if args.baseline_src:
+            base_env = dict(env)
+            base_env["PYTHONPATH"] = os.pathsep.join(
+                [str(Path(args.baseline_src).resolve()),
+                 *filter(None, [os.environ.get("PYTHONPATH")])])
+            trees = {"baseline": base_env, "this tree": env}
+        for tree_env in trees.values():  # compile/cache the kernels of each tree
+            _timed([*cli, *paths[:COMPILED_MIN], "--workers", "1", "--quiet"], tree_env)
         configs: dict[str, list[str]] = {
             f"{name} --workers 1 --parquet": iri("--workers", "1"),
             f"{name} --workers 2 --parquet": iri("--workers", "2"),
+            f"{name} (default workers) --parquet": iri(),
             "parse only, 2 workers (read_erd)": [py, __file__, "--parse-child",
                                                  str(list_file), "2"],
         }
@@ -166,27 +196,46 @@ def main() -> None:
                                        silence_logs=50, env={"PYTHONPATH": env["PYTHONPATH"]})
                 configs[f"{name} --scheduler (local Dask, 2 workers)"] = iri(
                     "--scheduler", cluster.scheduler_address)
-        times: dict[str, float] = {}
+        times: dict[str, dict[str, float]] = {t: {} for t in trees}
+        loads: dict[str, str] = {}
         for label, cmd in configs.items():
-            runs = []
+            runs: dict[str, list[float]] = {t: [] for t in trees}
+            before = _load()
             for _ in range(args.repeat):
-                shutil.rmtree(out, ignore_errors=True)
-                runs.append(_timed(cmd, env))
-            times[label] = statistics.median(runs)
+                for tree, tree_env in trees.items():
+                    if tree == "baseline" and "--scheduler" in cmd:
+                        continue  # the cluster's workers import this tree
+                    shutil.rmtree(out, ignore_errors=True)
+                    runs[tree].append(_timed(cmd, tree_env))
+            loads[label] = f"{before} -> {_load()}"
+            for tree in trees:
+                if runs[tree]:
+                    times[tree][label] = statistics.median(runs[tree])
         print()
-        print(f"| run | median [s] | files/s | MB/s | (runs: {args.repeat}) |")
-        print("|---|---:|---:|---:|---|")
-        for label, t in times.items():
-            print(f"| {label} | {t:.2f} | {args.files / t:.1f} | {mb / t:.1f} | |")
-        w1 = times[f"{name} --workers 1 --parquet"]
-        w2 = times[f"{name} --workers 2 --parquet"]
-        parse = times["parse only, 2 workers (read_erd)"]
-        print()
-        print(f"speed-up, 2 workers over 1: {w1 / w2:.2f}x (goal >= 1.8x)")
-        print(f"{name} --workers 2 / parse only on 2 workers: {w2 / parse:.2f}x "
-              "(goal for iri <= 1.5x)")
-        dask = times.get(f"{name} --scheduler (local Dask, 2 workers)")
+        names = list(trees)
+        print(f"| run | {' | '.join(f'{t}: median [s]' for t in names)} | files/s | MB/s "
+              f"| load avg (1 min) | (runs: {args.repeat}) |")
+        print("|---|" + "---:|" * (len(names) + 2) + "---|---|")
+        mine = times["this tree"]
+        for label in configs:
+            cells = " | ".join(f"{times[t][label]:.2f}" if label in times[t] else "-"
+                               for t in names)
+            t = mine[label]
+            print(f"| {label} | {cells} | {args.files / t:.1f} | {mb / t:.1f} "
+                  f"| {loads[label]} | |")
+        for tree in names:
+            w1 = times[tree][f"{name} --workers 1 --parquet"]
+            w2 = times[tree][f"{name} --workers 2 --parquet"]
+            auto = times[tree][f"{name} (default workers) --parquet"]
+            parse = times[tree]["parse only, 2 workers (read_erd)"]
+            print()
+            print(f"[{tree}] speed-up, 2 workers over 1: {w1 / w2:.2f}x (goal >= 1.8x); "
+                  f"default workers / --workers 1: {auto / w1:.2f}x (goal <= 1.0x)")
+            print(f"[{tree}] {name} --workers 2 / parse only on 2 workers: "
+                  f"{w2 / parse:.2f}x (goal for iri <= 1.5x)")
+        dask = mine.get(f"{name} --scheduler (local Dask, 2 workers)")
         if dask is not None:
+            w2 = mine[f"{name} --workers 2 --parquet"]
             print(f"Dask / --workers 2: {dask / w2:.2f}x; overhead "
                   f"{(dask - w2) / args.files * 1e3:+.1f} ms per file")
         print()

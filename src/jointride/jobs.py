@@ -311,6 +311,12 @@ class IriJob:
     #: (path, name) pairs: the name records and reports give a path (the web app's uploads).
     shown: tuple[tuple[str, str], ...] = ()
 
+    @property
+    def preload(self) -> tuple[str, ...]:
+        """Modules worth importing once in a pool's fork server for this job: pandas
+        when it builds tables (:func:`jointride.batch.backends.job_preload`)."""
+        return ("pandas",) if self.tables else ()
+
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
         from .batch.results import _type_name
@@ -575,6 +581,12 @@ class FaultsJob:
     pdf: bool = False
     #: (path, name) pairs: the name records and reports give a path (the web app's uploads).
     shown: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def preload(self) -> tuple[str, ...]:
+        """Modules worth importing once in a pool's fork server for this job: pandas
+        when it builds tables (:func:`jointride.batch.backends.job_preload`)."""
+        return ("pandas",) if self.tables else ()
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""

@@ -224,3 +224,43 @@ def test_a_single_file_task_is_not_pipelined(tmp_path) -> None:
     res = run_chunk(Counting(Job(), sink, keep_tables=True), [str(tmp_path / "a.erd")])
     assert res[0].ok and res[0].value.parquet == "" and "segments" in res[0].value.tables
     assert calls == []
+
+
+def test_jobs_name_the_modules_their_workers_need() -> None:
+    from jointride.batch.backends import job_preload
+    from jointride.batch.run import _Compiled
+    from jointride.jobs import record_job
+
+    p = {"elevation_unit": None, "distance_unit": None, "units": "si",
+         "segment_length": 100.0, "channels": (), "fill": "none",
+         "continuous_window": 7.62, "threshold": None, "with_psi": True, "psi_speed": 22.2}
+    text_only = record_job("iri", p)
+    with_tables = record_job("iri", p, tables=True)
+    assert job_preload(text_only) == ()
+    assert job_preload(with_tables) == ("pandas",)
+    sink_job = batch.WritingParquet(with_tables, None, keep_tables=False)  # type: ignore[arg-type]
+    assert job_preload(_Compiled(sink_job)) == ("pandas", "pyarrow.parquet", "pandas")
+    assert job_preload(len) == ()
+
+    class Odd:
+        preload = "pandas"  # not a tuple: ignored
+
+    assert job_preload(Odd()) == ()
+
+
+def test_the_preload_module_compiles_and_runs_no_kernel() -> None:
+    # imported in a fresh interpreter: numba's CPU target is set up, no dispatcher has
+    # compiled anything and numba's thread pool was never launched (it must not exist
+    # before the fork)
+    import subprocess
+    import sys
+
+    code = ("import jointride.batch._preload, sys\n"
+            "from numba.np.ufunc import parallel\n"
+            "from jointride.io import _fastparse\n"
+            "compiled = [n for n in dir(_fastparse) if hasattr(getattr(_fastparse, n), "
+            "'signatures') and getattr(_fastparse, n).signatures]\n"
+            "print(parallel._is_initialized, compiled, 'numba.np.arraymath' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={**os.environ, "NUMBA_DISABLE_JIT": "0"}).stdout
+    assert out.split() == ["False", "[]", "True"]

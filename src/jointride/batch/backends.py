@@ -338,22 +338,47 @@ def _iter_serial(paths: list[str], func: Callable[[str], Any],
 _FORKSERVER_READY = False
 
 #: Modules the fork server imports once, so that every worker forked from it starts with
-#: them loaded instead of importing them itself (about 1.0 s of CPU per worker for the
-#: file commands: numpy, pandas, pyarrow, numba and the readers and reports).  A module
-#: that cannot be imported is skipped (multiprocessing's preload ignores ImportError).
-#: numba is imported but no kernel is compiled or run there: its threads would not
-#: survive the fork.
-WORKER_PRELOAD = ("jointride.batch", "numpy", "pandas", "pyarrow", "pyarrow.parquet",
-                  "numba", "jointride.jobs", "jointride.io", "jointride.profiles.reports")
+#: them loaded instead of loading them itself (numpy, numba and its CPU target, the
+#: readers and reports: :mod:`jointride.batch._preload`; about 1.4 s of CPU per worker
+#: otherwise).  A job adds what only it needs by its ``preload`` attribute (a tuple of
+#: module names: pandas for tables, pyarrow for Parquet parts).  A module that cannot be
+#: imported is skipped (multiprocessing's preload ignores ImportError).
+WORKER_PRELOAD = ("jointride.batch", "jointride.batch._preload")
 
 
-def _mp_context() -> Any:
+def job_preload(func: Any) -> tuple[str, ...]:
+    """The modules a job's workers need beyond :data:`WORKER_PRELOAD`: its ``preload``.
+
+    Parameters
+    ----------
+    func : callable
+        The per-file job.
+
+    Returns
+    -------
+    tuple of str
+        Its ``preload`` attribute's module names (anything else is ignored).
+
+    Examples
+    --------
+    >>> job_preload(len)
+    ()
+    """
+    names = getattr(func, "preload", ())
+    if not isinstance(names, (tuple, list)):
+        return ()
+    return tuple(n for n in names if isinstance(n, str) and n)
+
+
+def _mp_context(preload: Sequence[str] = ()) -> Any:
     """Worker processes forked from a clean server process, or spawned where there is none.
 
     Never a plain fork of this process (it may hold BLAS, OpenMP or numba threads).  The
     fork server is started once, with the thread caps of :data:`THREAD_ENV` in its
-    environment and jointride imported, so each worker starts in milliseconds with its
-    libraries already single-threaded; it serves every later pool of this process too.
+    environment and :data:`WORKER_PRELOAD` and ``preload`` (the first pool's job's
+    modules) imported, so each worker starts in milliseconds with its libraries loaded
+    and single-threaded; it serves every later pool of this process too (whose workers
+    import what else their job needs themselves).
     """
     global _FORKSERVER_READY
     import multiprocessing as mp
@@ -364,7 +389,7 @@ def _mp_context() -> Any:
     if not _FORKSERVER_READY:
         from multiprocessing import forkserver
 
-        ctx.set_forkserver_preload(list(WORKER_PRELOAD))
+        ctx.set_forkserver_preload(list(dict.fromkeys([*WORKER_PRELOAD, *preload])))
         saved = {k: os.environ.get(k) for k in THREAD_ENV}
         os.environ.update({k: "1" for k in THREAD_ENV})
         try:
@@ -397,7 +422,7 @@ def _iter_pool(paths: list[str], func: Callable[[str], Any], workers: int,
     import concurrent.futures as cf
     from concurrent.futures.process import BrokenProcessPool
 
-    ctx = _mp_context()
+    ctx = _mp_context(job_preload(func))
 
     def new_pool() -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(workers, mp_context=ctx, initializer=limit_threads)

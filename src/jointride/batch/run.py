@@ -68,6 +68,13 @@ class _Compiled:
         with compiled_engine():
             return self.func(path)
 
+    @property
+    def preload(self) -> tuple[str, ...]:
+        """The modules ``func``'s workers need (its ``preload``)."""
+        from .backends import job_preload
+
+        return job_preload(self.func)
+
     def stages(self) -> tuple[Callable[[str], Any], Callable[[str, Any], Any]] | None:
         """``func``'s stages (:meth:`WritingParquet.stages`), its first one compiled."""
         inner = getattr(self.func, "stages", None)

@@ -103,6 +103,14 @@ class WritingParquet:
         """Run the job on ``path``, then write its Parquet parts; returns its output."""
         return self.store(path, self.job(path))
 
+    @property
+    def preload(self) -> tuple[str, ...]:
+        """What its workers import ahead (:func:`jointride.batch.backends.job_preload`):
+        pandas and pyarrow for the parts, and the job's own."""
+        from .backends import job_preload
+
+        return ("pandas", "pyarrow.parquet", *job_preload(self.job))
+
     def stages(self) -> tuple[Callable[[str], Any], Callable[[str, Any], Any]]:
         """The two halves of a call: the job (``path -> output``) and :meth:`store`.
 
