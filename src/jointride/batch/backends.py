@@ -166,12 +166,13 @@ def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
 
-#: Measured start-up cost of a worker pool over running in this process, on the
-#: reference machine (2-core AMD EPYC Zen 1 VM, files' bytecode compiled, see
-#: docs/performance.md "Batches on this CPU"): the fork server's start and its imports
-#: (0.30 s), the tasks' round trips and the last results' wait (0.05 s).  A worker's own
-#: imports and kernel loading (1.5 s) are not in it: this process pays them too when it
-#: runs the files itself. [s]
+#: Measured start-up cost of a worker pool over running the files in this process, on
+#: the reference machine (2-core AMD EPYC Zen 1 VM, bytecode compiled, see
+#: docs/performance.md "Batches on this CPU"): the fork server's interpreter and its
+#: import of jointride.batch (0.30 s), the tasks' round trips and the wait for the last
+#: result (0.05 s).  The libraries and kernels a file needs (about 1.5 s of CPU, loaded
+#: once by the fork server for all its workers: :data:`WORKER_PRELOAD`) are not in it:
+#: this process loads them too when it runs the files itself. [s]
 POOL_START_S = 0.35
 
 #: Time of one file's analysis per MB of profile text, compiled kernels, one core
