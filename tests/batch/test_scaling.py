@@ -239,7 +239,8 @@ def test_jobs_name_the_modules_their_workers_need() -> None:
     assert job_preload(text_only) == ()
     assert job_preload(with_tables) == ("pandas",)
     sink_job = batch.WritingParquet(with_tables, None, keep_tables=False)  # type: ignore[arg-type]
-    assert job_preload(_Compiled(sink_job)) == ("pandas", "pyarrow.parquet", "pandas")
+    assert job_preload(_Compiled(sink_job)) == ("jointride.batch._preload_jit", "pandas",
+                                                "pyarrow.parquet", "pandas")
     assert job_preload(len) == ()
 
     class Odd:
@@ -255,7 +256,7 @@ def test_the_preload_module_compiles_and_runs_no_kernel() -> None:
     import subprocess
     import sys
 
-    code = ("import jointride.batch._preload, sys\n"
+    code = ("import jointride.batch._preload, jointride.batch._preload_jit, sys\n"
             "from numba.np.ufunc import parallel\n"
             "from jointride.io import _fastparse\n"
             "compiled = [n for n in dir(_fastparse) if hasattr(getattr(_fastparse, n), "

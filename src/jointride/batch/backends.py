@@ -339,11 +339,12 @@ def _iter_serial(paths: list[str], func: Callable[[str], Any],
 _FORKSERVER_READY = False
 
 #: Modules the fork server imports once, so that every worker forked from it starts with
-#: them loaded instead of loading them itself (numpy, numba and its CPU target, the
-#: readers and reports: :mod:`jointride.batch._preload`; about 1.4 s of CPU per worker
-#: otherwise).  A job adds what only it needs by its ``preload`` attribute (a tuple of
-#: module names: pandas for tables, pyarrow for Parquet parts).  A module that cannot be
-#: imported is skipped (multiprocessing's preload ignores ImportError).
+#: them loaded instead of loading them itself (numpy, the readers, jobs and reports:
+#: :mod:`jointride.batch._preload`).  A job adds what only it needs by its ``preload``
+#: attribute (a tuple of module names): numba and its CPU target for a batch on the
+#: compiled kernels, pandas for tables, pyarrow for Parquet parts; together about 1.4 s
+#: of CPU per worker otherwise.  A module that cannot be imported is skipped
+#: (multiprocessing's preload ignores ImportError).
 WORKER_PRELOAD = ("jointride.batch", "jointride.batch._preload")
 
 

@@ -70,10 +70,11 @@ class _Compiled:
 
     @property
     def preload(self) -> tuple[str, ...]:
-        """The modules ``func``'s workers need (its ``preload``)."""
+        """The modules ``func``'s workers need (its ``preload``), and numba with its CPU
+        target set up (:mod:`jointride.batch._preload_jit`)."""
         from .backends import job_preload
 
-        return job_preload(self.func)
+        return ("jointride.batch._preload_jit", *job_preload(self.func))
 
     def stages(self) -> tuple[Callable[[str], Any], Callable[[str, Any], Any]] | None:
         """``func``'s stages (:meth:`WritingParquet.stages`), its first one compiled."""
