@@ -88,6 +88,10 @@ def run_chunk(func: Callable[[str], Any], paths: Sequence[str],
               catch: tuple[type[BaseException], ...] = FILE_ERRORS) -> list[FileResult]:
     """The task a worker runs: :func:`run_one` on each path, with threads capped at one.
 
+    A ``func`` with ``stages()`` (:meth:`jointride.batch.WritingParquet.stages`) runs as a
+    pipeline: each file's outputs are written in a thread while the next file is
+    analysed (:func:`_run_pipelined`), with the same results.
+
     Parameters
     ----------
     func : callable
