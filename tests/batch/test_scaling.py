@@ -131,6 +131,16 @@ def test_the_fork_server_preloads_only_importable_project_libraries() -> None:
 
 # --- pipelined Parquet writes -------------------------------------------------------------
 
+@pytest.fixture(autouse=True)
+def _threads_left_alone(monkeypatch):
+    """run_chunk caps the threads of the process it runs in (a worker's): not this one's,
+    whose numba and BLAS other tests use (a numba thread count set here would clash with
+    the threads numba launched)."""
+    from jointride.batch import backends
+
+    monkeypatch.setattr(backends, "_cap_threads", lambda: None)
+
+
 class Job:
     """A per-file job with one table; ``bad`` files raise, ``odd`` ones give a table
     pyarrow cannot convert (a column of mixed objects)."""

@@ -106,15 +106,21 @@ def run_chunk(func: Callable[[str], Any], paths: Sequence[str],
     list of FileResult
         One per path, in order.
     """
-    limit_threads()
-    if "threadpoolctl" in sys.modules:  # BLAS loaded since the first call (scipy.linalg)
-        with contextlib.suppress(Exception):
-            sys.modules["threadpoolctl"].threadpool_limits(limits=1)
+    _cap_threads()
     stages = getattr(func, "stages", None)
     split = stages() if stages is not None and len(paths) > 1 else None
     if split is None:
         return [run_one(func, p, catch) for p in paths]
     return _run_pipelined(split[0], split[1], paths, catch)
+
+
+def _cap_threads() -> None:
+    """One thread for BLAS, OpenMP and numba in this worker (:func:`limit_threads`), and
+    again for BLAS libraries loaded since (scipy.linalg on the first file)."""
+    limit_threads()
+    if "threadpoolctl" in sys.modules:
+        with contextlib.suppress(Exception):
+            sys.modules["threadpoolctl"].threadpool_limits(limits=1)
 
 
 def _run_pipelined(compute: Callable[[str], Any], store: Callable[[str, Any], Any],
