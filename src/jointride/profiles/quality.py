@@ -248,11 +248,22 @@ def warnings_column(warnings: list[QualityWarning]) -> str:
 
 
 def _runs(mask: NDArray) -> tuple[NDArray, NDArray]:
-    """Start indices and lengths of the runs of True in a boolean array."""
-    m = np.concatenate(([0], np.asarray(mask, dtype=np.int8), [0]))
-    edges = np.diff(m)
-    starts = np.flatnonzero(edges == 1)
-    stops = np.flatnonzero(edges == -1)
+    """Start indices and lengths of the runs of True in a boolean array.
+
+    The positions where the mask changes (one boolean comparison and one
+    ``flatnonzero``, no integer copy of the mask) alternate between the starts and
+    the ends of the runs, once a start at 0 and an end at ``len(mask)`` are added
+    where the mask begins or ends True.
+    """
+    m = np.asarray(mask, dtype=bool)
+    if m.size == 0:
+        return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
+    edges = np.flatnonzero(m[1:] != m[:-1]) + 1
+    if m[0]:
+        edges = np.concatenate(([0], edges))
+    if m[-1]:
+        edges = np.concatenate((edges, [m.size]))
+    starts, stops = edges[0::2], edges[1::2]
     return starts, stops - starts
 
 
@@ -385,16 +396,23 @@ def check_iri(value: float, *, channel: str | None = None,
     return [QualityWarning("implausible_iri", msg, channel, details=details)]
 
 
-def _local_scale(d: NDArray, window: int) -> NDArray:
-    """Robust local scale of the differences ``d``: per block of ``window`` values, the
-    90th percentile of ``|d - median|`` / 1.645 (= sigma for Gaussian data), floored at the
-    data's resolution (smallest non-zero ``|d|``) and filled with the whole-channel value
-    where a block has too few finite values. Same length as ``d``. [m]"""
+def _block_scales(d: NDArray, window: int) -> NDArray:
+    """The robust local scale of :func:`_local_scale`, one value per block. [m]
+
+    Blocks of ``window`` values of ``d`` from the start, the remainder joining the last
+    block (one block when ``d`` is shorter than ``window``); value ``j`` holds for the
+    entries ``j * window ..`` of block ``j``: see :func:`_block_of`."""
     n = len(d)
     all_finite = bool(np.isfinite(d).all())
-    finite = d if all_finite else d[np.isfinite(d)]
-    nz = np.abs(finite[finite != 0])
-    resolution = float(nz.min()) if nz.size else 0.0
+    if all_finite:  # the smallest non-zero |d| without a copy of the non-zero values
+        finite = d
+        smallest = np.min(np.abs(d), where=d != 0, initial=np.inf)
+        resolution = float(smallest) if np.isfinite(smallest) else 0.0
+    else:
+        finite = d[np.isfinite(d)]
+        nz = np.abs(finite[finite != 0])
+        resolution = float(nz.min()) if nz.size else 0.0
+
     @functools.cache
     def whole_scale() -> float:  # the whole-channel value, only where a block needs it
         return _robust_scale(finite) if finite.size else math.nan
@@ -407,7 +425,7 @@ def _local_scale(d: NDArray, window: int) -> NDArray:
     else:  # the remainder joins the last block
         body, tail = d[: (nb - 1) * window], d[(nb - 1) * window :]
     blocks = body.reshape(-1, window) if body.size else np.empty((0, window))
-    scale = np.empty(n)
+    scale = np.empty(blocks.shape[0] + (1 if tail.size else 0))
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN blocks: replaced below
         if blocks.shape[0]:
@@ -419,36 +437,65 @@ def _local_scale(d: NDArray, window: int) -> NDArray:
                 counts = np.isfinite(blocks).sum(axis=1)
                 if (counts < 16).any():
                     q = np.where(counts >= 16, q, whole_scale())
-            scale[: blocks.size] = np.repeat(q, window)
+            scale[: blocks.shape[0]] = q
         if tail.size:
             ft = tail[np.isfinite(tail)]
-            scale[blocks.size :] = _robust_scale(ft) if ft.size >= 16 else whole_scale()
+            scale[-1] = _robust_scale(ft) if ft.size >= 16 else whole_scale()
     if not all_finite and np.isnan(scale).any():
         whole = whole_scale()
         scale = np.nan_to_num(scale, nan=whole if math.isfinite(whole) else 0.0)
     return np.maximum(scale, resolution)
 
 
+def _block_of(index: NDArray, window: int, n_blocks: int) -> NDArray:
+    """Block (of :func:`_block_scales`) of each entry ``index`` of the differences."""
+    return np.minimum(np.asarray(index) // window, n_blocks - 1)
+
+
+def _local_scale(d: NDArray, window: int) -> NDArray:
+    """Robust local scale of the differences ``d``: per block of ``window`` values, the
+    90th percentile of ``|d - median|`` / 1.645 (= sigma for Gaussian data), floored at the
+    data's resolution (smallest non-zero ``|d|``) and filled with the whole-channel value
+    where a block has too few finite values. Same length as ``d``. [m]
+
+    :func:`_block_scales` repeated over each block's entries."""
+    n = len(d)
+    scale = _block_scales(d, window)
+    if not scale.size:
+        return np.empty(0)
+    counts = np.full(len(scale), window)
+    counts[-1] = n - window * (len(scale) - 1)
+    return np.repeat(scale, counts)
+
+
 def _robust_scale(values: NDArray) -> Any:
     """90th percentile of ``|v - median|`` / 1.645 along the last axis (NaN-free input). [m]
 
     The median and the 90th percentile (numpy's default linear interpolation) are
-    taken from partitions of one working copy per step rather than full sorts."""
+    taken from partitions of one working copy rather than full sorts: each
+    partition places one order statistic, and its neighbour is the smallest value
+    above it (no second selection).  The absolute deviations are written over the
+    partitioned copy: per row the same values as ``|values - median|`` in another
+    order, so the same order statistics."""
     v = np.array(values, dtype=float)  # the working copy partitioned in place
     m = v.shape[-1]
+    v.partition(m // 2, axis=-1)
+    upper = np.array(v[..., m // 2])  # a copy: v is overwritten below
     if m % 2:
-        v.partition(m // 2, axis=-1)
-        med = v[..., m // 2]
-    else:
-        v.partition((m // 2 - 1, m // 2), axis=-1)
-        med = 0.5 * (v[..., m // 2 - 1] + v[..., m // 2])
-    dev = np.abs(values - np.asarray(med)[..., None])
+        med = upper
+    else:  # the largest value below the upper middle one is the lower middle one
+        med = 0.5 * (v[..., : m // 2].max(axis=-1) + upper)
+    med = np.asarray(med)[..., None]
+    np.subtract(v, med, out=v)
+    dev = np.abs(v, out=v)
     pos = 0.9 * (m - 1)
     lo = int(math.floor(pos))
     hi = min(lo + 1, m - 1)
-    dev.partition((lo, hi), axis=-1)
+    dev.partition(lo, axis=-1)
+    at_lo = dev[..., lo]
+    at_hi = dev[..., hi:].min(axis=-1) if hi > lo else at_lo
     frac = pos - lo
-    q = dev[..., lo] + frac * (dev[..., hi] - dev[..., lo])
+    q = at_lo + frac * (at_hi - at_lo)
     out = q / 1.645
     return float(out) if np.ndim(out) == 0 else out
 
@@ -481,18 +528,39 @@ def find_spikes(elevation: ArrayLike, spacing: float) -> tuple[NDArray, NDArray]
     y = np.asarray(elevation, dtype=float)
     if y.ndim != 1 or len(y) < 3:
         return np.empty(0, dtype=int), np.empty(0)
-    dx = float(spacing)
     d = np.diff(y)
-    scale = _local_scale(d, max(64, int(round(SPIKE_WINDOW / dx))))
-    a, b = d[:-1], d[1:]
+    return _spikes(d, float(spacing), _opposite_signs(d))
+
+
+def _opposite_signs(d: NDArray) -> NDArray:
+    """``d[i]`` and ``d[i + 1]`` non-zero and of opposite signs (False at a NaN).
+
+    The same as ``np.sign(d[:-1]) * np.sign(d[1:]) < 0``, on booleans."""
+    up, down = d > 0, d < 0
+    return (up[:-1] & down[1:]) | (down[:-1] & up[1:])
+
+
+def _spikes(d: NDArray, dx: float, opposite: NDArray) -> tuple[NDArray, NDArray]:
+    """:func:`find_spikes` from the differences ``d`` (>= 2) and their
+    :func:`_opposite_signs`.
+
+    The test of every sample, ``min(|a|, |b|) > SPIKE_K * max(scale[i-1], scale[i])``,
+    can only hold where both ``|a|`` and ``|b|`` exceed ``SPIKE_K`` times the smallest
+    local scale (rounding is monotonic), so the full test runs on those candidates only:
+    the same operations on the same values as on every sample."""
+    window = max(64, int(round(SPIKE_WINDOW / dx)))
+    scale = _block_scales(d, window)
+    with np.errstate(invalid="ignore"):
+        big = np.abs(d) > SPIKE_K * np.fmin.reduce(scale)
+    cand = np.flatnonzero(big[:-1] & big[1:] & opposite)
+    a, b = d[cand], d[cand + 1]
     with np.errstate(invalid="ignore"):
         excursion = np.minimum(np.abs(a), np.abs(b))
-        sc = np.maximum(scale[:-1], scale[1:])
-        hit = ((np.sign(a) * np.sign(b) < 0)
-               & (np.abs(a + b) <= SPIKE_RETURN * excursion)
+        sc = np.maximum(scale[_block_of(cand, window, len(scale))],
+                        scale[_block_of(cand + 1, window, len(scale))])
+        hit = ((np.abs(a + b) <= SPIKE_RETURN * excursion)
                & (excursion > SPIKE_K * sc) & (sc > 0))
-    idx = np.flatnonzero(hit) + 1
-    return idx, np.sign(a[idx - 1]) * excursion[idx - 1]
+    return cand[hit] + 1, np.sign(a[hit]) * excursion[hit]
 
 
 def check_elevations(
@@ -524,7 +592,8 @@ def check_elevations(
     where = f"{channel}: " if channel else ""
     out: list[QualityWarning] = []
     finite = np.isfinite(y)
-    yf = y[finite]
+    all_finite = bool(finite.all())
+    yf = y if all_finite else y[finite]
     length = (len(y) - 1) * dx
 
     def pos(idx: NDArray) -> list[float]:
@@ -534,14 +603,15 @@ def check_elevations(
         out.append(QualityWarning("long_dropout", f"{where}every sample is a dropout (NaN)",
                                   channel, count=len(y)))
         return out
-    peak = float(np.max(np.abs(yf)))
+    top, bottom = float(yf.max()), float(yf.min())
+    peak = max(top, -bottom)  # max |y|
     if peak > ELEVATION_ABS_MAX:
         out.append(QualityWarning(
             "elevation_magnitude",
             f"{where}elevations reach {peak:.4g} m, beyond +-{ELEVATION_ABS_MAX:g} m: a unit "
             "mistake or a corrupt column",
             channel, details={"max_abs_elevation_m": peak}))
-    span = float(np.ptp(yf))
+    span = top - bottom  # np.ptp
     allowed = ELEVATION_GRADE_MAX * length + ELEVATION_RANGE_MARGIN
     if span > allowed:
         out.append(QualityWarning(
@@ -575,8 +645,7 @@ def check_elevations(
                                    for a, m in zip(s[:MAX_POSITIONS], n[:MAX_POSITIONS],
                                                    strict=True)]}))
     # saw-tooth: first differences alternating in sign
-    sg = np.sign(d)
-    alt = (sg[:-1] * sg[1:]) < 0
+    alt = _opposite_signs(d)
     starts, lens = _runs(alt)
     keep = lens >= SAWTOOTH_RUN
     if keep.any():
@@ -594,7 +663,7 @@ def check_elevations(
                                    for a, m in zip(s[:MAX_POSITIONS], n[:MAX_POSITIONS],
                                                    strict=True)]}))
     # spikes
-    idx, height = find_spikes(y, dx)
+    idx, height = find_spikes(y, dx) if len(y) < 3 else _spikes(d, dx, alt)
     if idx.size:
         big = float(np.max(np.abs(height)))
         out.append(QualityWarning(
@@ -606,7 +675,7 @@ def check_elevations(
             details={"heights_mm": [float(h * 1e3) for h in height[:MAX_POSITIONS]],
                      "largest_mm": big * 1e3}))
     # long dropouts
-    starts, lens = _runs(~finite)
+    starts, lens = _runs(np.zeros(0, dtype=bool) if all_finite else ~finite)
     keep = lens * dx >= DROPOUT_LONG
     if keep.any():
         s, n = starts[keep], lens[keep]
