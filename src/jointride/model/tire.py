@@ -142,6 +142,10 @@ def _reaching(bad: NDArray, before: int, after: int) -> NDArray:
     return np.convolve(padded, np.ones(before + after + 1), mode="valid") > 0
 
 
+#: Samples per block of :func:`rolling_wheel` (its shifted rims stay in the cache). [-]
+_WHEEL_BLOCK = 32768
+
+
 def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
     """Grey dilation of a profile by a symmetric wheel rim: ``max_j (y[i+j] - drop[j])``. [m]
 
@@ -164,15 +168,37 @@ def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
     Gillespie et al. (1980), NCHRP Report 228: the rolling-wheel envelope.  Each
     output is one addition and comparisons, so it equals
     ``scipy.ndimage.grey_dilation(y, structure=-drop, mode="nearest")`` bit for bit on
-    finite input (a symmetric structure needs no reflection).
+    finite input (a symmetric structure needs no reflection).  For a symmetric rim the
+    offsets ``-k`` and ``k`` share one subtraction: ``max(y[i-k], y[i+k]) - drop[k]`` is
+    the larger of the two differences (subtracting the same number is monotonic in
+    floating point), and the profile is processed in blocks of :data:`_WHEEL_BLOCK`
+    samples, so each block's shifted rims are read from the cache, not from memory.
     """
     y = np.asarray(y, dtype=np.float64)
-    n, h = y.shape[0], drop.shape[0] // 2
+    drop = np.asarray(drop, dtype=np.float64)
+    n, width = y.shape[0], drop.shape[0]
+    h = width // 2
     yp = np.pad(y, h, mode="edge")
-    out = yp[0:n] - drop[0]
-    tmp = np.empty_like(out)  # one buffer for the shifted rims (memory: 3 profiles)
-    for j in range(1, drop.shape[0]):
-        np.fmax(out, np.subtract(yp[j:j + n], drop[j], out=tmp), out=out)
+    out = np.empty(n)
+    tmp = np.empty(min(n, _WHEEL_BLOCK))
+    # pairs (j, width - 1 - j) of equal drop share one subtraction; the others stay alone
+    paired = [j for j in range(h) if drop[j] == drop[width - 1 - j]]
+    single = [j for j in range(width) if j not in paired and width - 1 - j not in paired]
+    first = single[0] if single else None
+    for a in range(0, n, _WHEEL_BLOCK):
+        b = min(a + _WHEEL_BLOCK, n)
+        o, t = out[a:b], tmp[: b - a]
+        if first is not None:
+            np.subtract(yp[a + first:b + first], drop[first], out=o)
+        for j in single[1:]:
+            np.fmax(o, np.subtract(yp[a + j:b + j], drop[j], out=t), out=o)
+        for i, j in enumerate(paired):
+            k = width - 1 - j
+            if first is None and i == 0:
+                np.subtract(np.fmax(yp[a + j:b + j], yp[a + k:b + k], out=o), drop[j], out=o)
+                continue
+            np.fmax(yp[a + j:b + j], yp[a + k:b + k], out=t)
+            np.fmax(o, np.subtract(t, drop[j], out=t), out=o)
     bad = ~np.isfinite(y)
     if bad.any():  # fmax skips NaN: mark every span that reaches one
         out[_reaching(bad, h, h)] = np.nan

@@ -652,15 +652,16 @@ def _continuous_from_rates(
     if any_bad:
         cbad = np.concatenate(([0], np.cumsum(bad)))
         iri[(cbad[m:] - cbad[:-m]) > 0] = np.nan
-    # Guard tiny negative round-off from the cumulative difference.
-    np.maximum(iri, 0.0, out=iri, where=np.isfinite(iri))
-    return ContinuousIRI(
-        channel=channel,
-        window=m * dx,
-        spacing=dx,
-        distance=start + (np.arange(nr - m + 1) + 0.5 * m) * dx,
-        iri=iri,
-    )
+    # Guard tiny negative round-off from the cumulative difference (NaN stays NaN; the
+    # window sums of a non-decreasing cumulative sum are never -inf).
+    np.maximum(iri, 0.0, out=iri)
+    # window centres start + (i + m/2) dx, the operations in that order, in place
+    distance = np.arange(nr - m + 1, dtype=float)
+    distance += 0.5 * m
+    distance *= dx
+    distance += start
+    return ContinuousIRI(channel=channel, window=m * dx, spacing=dx, distance=distance,
+                         iri=iri)
 
 
 def continuous_iri(
