@@ -56,3 +56,23 @@ def test_iri_of_a_small_file_imports_no_pandas_numba_or_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_command_imports_only_its_own_module():
+    """The command line imports a command's module when it runs (``COMMAND_MODULES``):
+    ``jointride iri`` loads neither the joint model's commands, the analyses, the runs,
+    the web app's command nor the plotting package; the help still lists every command."""
+    code = ("import sys, io, contextlib\n"
+            "from importlib.resources import files\n"
+            "from jointride.cli import COMMAND_MODULES, cli, main\n"
+            "example = str(files('jointride') / 'data' / 'example_jcp.erd')\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    assert main(['iri', example, '--json']) == 0\n"
+            "loaded = sorted(m for m in sys.modules if m.startswith(('jointride.cli.',\n"
+            "                                                       'jointride.plotting')))\n"
+            "print(loaded)\n"
+            "assert set(cli.commands) == set(COMMAND_MODULES)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "['jointride.cli.options', 'jointride.cli.profiles', " \
+        "'jointride.cli.reports']"

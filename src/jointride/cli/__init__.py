@@ -10,6 +10,9 @@ command line or option value; 3 an output could not be written; 130 interrupted.
 
 from __future__ import annotations
 
+import importlib
+from typing import Any
+
 import click
 
 from ..batch import EXIT_INTERRUPTED, EXIT_OUTPUT, EXIT_STATUS_HELP
@@ -25,9 +28,61 @@ COMMAND_GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 
 
+#: Where each command is defined: name -> (module of this package, attribute).  A module
+#: is imported when one of its commands runs or a listing needs it, so ``jointride iri``
+#: does not import the joint model's commands, the analyses, the runs or the web app.
+COMMAND_MODULES: dict[str, tuple[str, str]] = {
+    "joint": ("model", "joint_command"),
+    "sweep": ("model", "sweep_command"),
+    "max-fault": ("model", "max_fault_command"),
+    "random-faults": ("model", "random_faults_command"),
+    "smooth": ("model", "smooth_command"),
+    "calibrate": ("model", "calibrate_command"),
+    "demo": ("model", "demo_command"),
+    "iri": ("profiles", "iri_command"),
+    "faults": ("profiles", "faults_command"),
+    "psd": ("analyses", "psd_command"),  # analyses.register
+    "straightedge": ("analyses", "straightedge_command"),
+    "profilograph": ("analyses", "profilograph_command"),
+    "compare": ("runs", "compare_command"),  # runs.register
+    "grind": ("runs", "grind_command"),
+    "serve": ("serve", "serve_command"),  # the browser app (needs the web extra to run)
+}
+
+
 class _GroupedHelp(click.Group):
     """A click group whose help lists the commands by :data:`COMMAND_GROUPS`, each with
-    its whole one-line summary (click cuts them at 45 characters)."""
+    its whole one-line summary (click cuts them at 45 characters), and whose commands
+    are imported on first use (:data:`COMMAND_MODULES`); :attr:`commands` imports them
+    all."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        self._commands: dict[str, click.Command] = {}
+        super().__init__(*args, **kwargs)
+
+    @property  # type: ignore[override]
+    def commands(self) -> dict[str, click.Command]:
+        """Every command by name (imports every command module)."""
+        for name in COMMAND_MODULES:
+            self._load(name)
+        return self._commands
+
+    @commands.setter
+    def commands(self, value: dict[str, click.Command]) -> None:
+        self._commands = dict(value)
+
+    def _load(self, name: str) -> click.Command | None:
+        if name not in self._commands and name in COMMAND_MODULES:
+            module, attribute = COMMAND_MODULES[name]
+            command = getattr(importlib.import_module(f"{__name__}.{module}"), attribute)
+            self._commands[name] = command
+        return self._commands.get(name)
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        return self._load(cmd_name)
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*COMMAND_MODULES, *self._commands})
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         listed: set[str] = set()
@@ -52,24 +107,6 @@ class _GroupedHelp(click.Group):
 @click.version_option(package_name="jointride")
 def cli() -> None:
     """Ride quality (PSI) and roughness (IRI) of jointed concrete pavements."""
-
-
-def _register() -> None:
-    from . import analyses, model, profiles, runs
-
-    for command in (model.joint_command, model.sweep_command, model.max_fault_command,
-                    model.random_faults_command, model.smooth_command,
-                    model.calibrate_command, model.demo_command,
-                    profiles.iri_command, profiles.faults_command):
-        cli.add_command(command)
-    analyses.register(cli)  # psd, straightedge, profilograph
-    runs.register(cli)  # compare, grind
-    from .serve import serve_command  # the browser app (needs the web extra to run)
-
-    cli.add_command(serve_command)
-
-
-_register()
 
 
 def main(argv: list[str] | None = None) -> int:
