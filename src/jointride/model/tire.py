@@ -142,8 +142,23 @@ def _reaching(bad: NDArray, before: int, after: int) -> NDArray:
     return np.convolve(padded, np.ones(before + after + 1), mode="valid") > 0
 
 
-#: Samples per block of :func:`rolling_wheel` (its shifted rims stay in the cache). [-]
-_WHEEL_BLOCK = 32768
+#: Samples per block of :func:`rolling_wheel` and :func:`moving_average` (a block's
+#: shifted copies stay in the cache). [-]
+_BLOCK = 32768
+
+
+def _padded(y: NDArray, lo: int, hi: int) -> NDArray:
+    """``y[lo:hi]`` of the signal extended at both ends with its nearest sample
+    (``numpy.pad(mode="edge")``); a view of ``y`` where the range lies inside it."""
+    n = y.shape[0]
+    if lo >= 0 and hi <= n:
+        return y[lo:hi]
+    inner = y[min(max(lo, 0), n - 1):max(min(hi, n), 1)]
+    if lo >= n:  # entirely past the end
+        return np.full(hi - lo, y[-1])
+    if hi <= 0:  # entirely before the start
+        return np.full(hi - lo, y[0])
+    return np.pad(inner, (max(0, -lo), max(0, hi - n)), mode="edge")
 
 
 def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
@@ -171,34 +186,40 @@ def rolling_wheel(y: NDArray, drop: NDArray) -> NDArray:
     finite input (a symmetric structure needs no reflection).  For a symmetric rim the
     offsets ``-k`` and ``k`` share one subtraction: ``max(y[i-k], y[i+k]) - drop[k]`` is
     the larger of the two differences (subtracting the same number is monotonic in
-    floating point), and the profile is processed in blocks of :data:`_WHEEL_BLOCK`
+    floating point), and the profile is processed in blocks of :data:`_BLOCK`
     samples, so each block's shifted rims are read from the cache, not from memory.
     """
     y = np.asarray(y, dtype=np.float64)
     drop = np.asarray(drop, dtype=np.float64)
     n, width = y.shape[0], drop.shape[0]
     h = width // 2
-    yp = np.pad(y, h, mode="edge")
+    if n == 0:
+        raise InputError("y: expected at least one sample")
     out = np.empty(n)
-    tmp = np.empty(min(n, _WHEEL_BLOCK))
+    tmp = np.empty(min(n, _BLOCK))
     # pairs (j, width - 1 - j) of equal drop share one subtraction; the others stay alone
     paired = [j for j in range(h) if drop[j] == drop[width - 1 - j]]
     single = [j for j in range(width) if j not in paired and width - 1 - j not in paired]
-    first = single[0] if single else None
-    for a in range(0, n, _WHEEL_BLOCK):
-        b = min(a + _WHEEL_BLOCK, n)
-        o, t = out[a:b], tmp[: b - a]
-        if first is not None:
-            np.subtract(yp[a + first:b + first], drop[first], out=o)
-        for j in single[1:]:
-            np.fmax(o, np.subtract(yp[a + j:b + j], drop[j], out=t), out=o)
-        for i, j in enumerate(paired):
+    for a in range(0, n, _BLOCK):
+        b = min(a + _BLOCK, n)
+        m = b - a
+        src = _padded(y, a - h, b + h)  # src[j + i] is the sample at offset j - h of a + i
+        o, t = out[a:b], tmp[:m]
+        started = False
+        for j in single:
+            if started:
+                np.fmax(o, np.subtract(src[j:j + m], drop[j], out=t), out=o)
+            else:
+                np.subtract(src[j:j + m], drop[j], out=o)
+                started = True
+        for j in paired:
             k = width - 1 - j
-            if first is None and i == 0:
-                np.subtract(np.fmax(yp[a + j:b + j], yp[a + k:b + k], out=o), drop[j], out=o)
-                continue
-            np.fmax(yp[a + j:b + j], yp[a + k:b + k], out=t)
-            np.fmax(o, np.subtract(t, drop[j], out=t), out=o)
+            if started:
+                np.fmax(src[j:j + m], src[k:k + m], out=t)
+                np.fmax(o, np.subtract(t, drop[j], out=t), out=o)
+            else:
+                np.subtract(np.fmax(src[j:j + m], src[k:k + m], out=o), drop[j], out=o)
+                started = True
     bad = ~np.isfinite(y)
     if bad.any():  # fmax skips NaN: mark every span that reaches one
         out[_reaching(bad, h, h)] = np.nan
@@ -228,18 +249,24 @@ def moving_average(y: NDArray, size: int) -> NDArray:
     of scipy 1.17's ``uniform_filter1d``, so the results agree bit for bit on finite
     input.  Its rounding error grows with the position ``i`` as about
     ``i * eps * max|y|`` at worst (1e-10 m after 10^6 samples of 1 m elevations), far
-    below a profiler's resolution.
+    below a profiler's resolution.  The entering and leaving samples are read from the
+    signal itself (the padded ends only where a window passes an end), block by block.
     """
     y = np.asarray(y, dtype=np.float64)
     n, before = y.shape[0], size // 2
     after = size - before - 1
+    if n == 0:
+        raise InputError("y: expected at least one sample")
     bad = ~np.isfinite(y)
     any_bad = bool(bad.any())
-    yp = np.pad(np.where(bad, 0.0, y) if any_bad else y, (before, after), mode="edge")
+    yz = np.where(bad, 0.0, y) if any_bad else y
     steps = np.empty(n)
-    steps[0] = np.cumsum(yp[:size])[-1]
-    np.subtract(yp[size:], yp[:n - 1], out=steps[1:])
-    del yp
+    steps[0] = np.cumsum(_padded(yz, -before, size - before))[-1]
+    # steps[1 + t] = entering - leaving = yp[t + size] - yp[t], yp the padded signal
+    for a in range(0, n - 1, _BLOCK):
+        b = min(a + _BLOCK, n - 1)
+        np.subtract(_padded(yz, a + after + 1, b + after + 1), _padded(yz, a - before, b - before),
+                    out=steps[1 + a:1 + b])
     out = np.cumsum(steps, out=steps)  # in place: the same sequential sums
     out /= size
     if any_bad:

@@ -396,17 +396,19 @@ def check_iri(value: float, *, channel: str | None = None,
     return [QualityWarning("implausible_iri", msg, channel, details=details)]
 
 
-def _block_scales(d: NDArray, window: int) -> NDArray:
+def _block_scales(d: NDArray, window: int, abs_d: NDArray | None = None) -> NDArray:
     """The robust local scale of :func:`_local_scale`, one value per block. [m]
 
     Blocks of ``window`` values of ``d`` from the start, the remainder joining the last
     block (one block when ``d`` is shorter than ``window``); value ``j`` holds for the
-    entries ``j * window ..`` of block ``j``: see :func:`_block_of`."""
+    entries ``j * window ..`` of block ``j``: see :func:`_block_of`.  ``abs_d`` is
+    ``np.abs(d)`` when the caller has it."""
     n = len(d)
     all_finite = bool(np.isfinite(d).all())
     if all_finite:  # the smallest non-zero |d| without a copy of the non-zero values
         finite = d
-        smallest = np.min(np.abs(d), where=d != 0, initial=np.inf)
+        smallest = np.min(np.abs(d) if abs_d is None else abs_d, where=d != 0,
+                          initial=np.inf)
         resolution = float(smallest) if np.isfinite(smallest) else 0.0
     else:
         finite = d[np.isfinite(d)]
@@ -549,9 +551,10 @@ def _spikes(d: NDArray, dx: float, opposite: NDArray) -> tuple[NDArray, NDArray]
     local scale (rounding is monotonic), so the full test runs on those candidates only:
     the same operations on the same values as on every sample."""
     window = max(64, int(round(SPIKE_WINDOW / dx)))
-    scale = _block_scales(d, window)
+    abs_d = np.abs(d)
+    scale = _block_scales(d, window, abs_d)
     with np.errstate(invalid="ignore"):
-        big = np.abs(d) > SPIKE_K * np.fmin.reduce(scale)
+        big = abs_d > SPIKE_K * np.fmin.reduce(scale)
     cand = np.flatnonzero(big[:-1] & big[1:] & opposite)
     a, b = d[cand], d[cand + 1]
     with np.errstate(invalid="ignore"):

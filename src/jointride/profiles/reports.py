@@ -315,7 +315,8 @@ def roughness_report(
         segs["MRI"] = _mri_segments(segs[lname], segs[rname])
         yl, _ = fill_dropouts(data[lname], fill)
         yr, _ = fill_dropouts(data[rname], fill)
-        half = 0.5 * (yl + yr)
+        half = np.add(yl, yr)
+        half *= 0.5  # 0.5 * (yl + yr), one array
         hri_res = channel_iri(half, dx, channel="HRI", vehicle=vehicle)
         hri = hri_res.iri
         segs["HRI"] = segment_iri(half, dx, seg_len, start=start, channel="HRI", vehicle=vehicle)
@@ -324,8 +325,10 @@ def roughness_report(
                 # the wheel paths' own rates (the same filled profiles), when computed above
                 yl_rates = rates[lname] if lname in rates else abs_rates(yl, dx, vehicle)
                 yr_rates = rates[rname] if rname in rates else abs_rates(yr, dx, vehicle)
+                mean_rates = np.add(yl_rates, yr_rates)
+                mean_rates *= 0.5  # 0.5 * (left + right), one array
                 cont["MRI"] = _continuous_from_rates(
-                    0.5 * (yl_rates + yr_rates), dx, continuous_window, start, "MRI"
+                    mean_rates, dx, continuous_window, start, "MRI"
                 )
             except InputError as exc:
                 notes.append(f"MRI: continuous IRI skipped: {exc}")
