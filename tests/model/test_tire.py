@@ -92,3 +92,71 @@ def test_envelope_marks_only_the_windows_that_reach_a_dropout():
     # away from the dropout, the profile's own envelope
     ref = tire_envelope(np.where(np.isnan(y), 0.0, y), dx, wc)
     np.testing.assert_array_equal(e[:90], ref[:90])
+
+
+# --- the blocked envelope against the plain whole-array formulas --------------------------
+# rolling_wheel and moving_average run block by block (tire._BLOCK samples), share one
+# subtraction per symmetric pair of rim offsets and read the padded ends only where a
+# window passes them; these are the formulas they replaced, compared bit for bit with
+# blocks as small as a few samples so that every block edge and profile end is crossed.
+
+
+def _ref_rolling_wheel(y, drop):
+    """max_j (y[i + j - h] - drop[j]) over the edge-padded profile, one offset at a time."""
+    h = len(drop) // 2
+    yp = np.pad(y, h, mode="edge")
+    out = yp[: len(y)] - drop[0]
+    for j in range(1, len(drop)):
+        out = np.fmax(out, yp[j:j + len(y)] - drop[j])
+    out[np.convolve(np.pad(~np.isfinite(y), h, mode="edge"), np.ones(2 * h + 1),
+                    mode="valid") > 0] = np.nan
+    return out
+
+
+def _ref_moving_average(y, size):
+    """The running sum over the edge-padded signal, as scipy 1.17's uniform_filter1d."""
+    n, before = len(y), size // 2
+    after = size - before - 1
+    bad = ~np.isfinite(y)
+    yp = np.pad(np.where(bad, 0.0, y), (before, after), mode="edge")
+    steps = np.concatenate(([np.cumsum(yp[:size])[-1]], yp[size:] - yp[:n - 1]))
+    out = np.cumsum(steps) / size
+    out[np.convolve(np.pad(bad, (before, after), mode="edge"), np.ones(size),
+                    mode="valid") > 0] = np.nan
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(1, 400), half=st.integers(0, 8), size=st.integers(1, 30),
+       block=st.integers(1, 50), symmetric=st.booleans(), nan=st.booleans(),
+       seed=st.integers(0, 2**32 - 1))
+def test_blocked_envelope_equals_the_whole_array_formulas(n, half, size, block, symmetric,
+                                                         nan, seed):
+    import jointride.model.tire as tire
+
+    rng = np.random.default_rng(seed)
+    y = np.cumsum(rng.normal(size=n)) * 1e-3 + rng.normal() * 10.0
+    if nan and n > 2:
+        y[rng.integers(0, n, 2)] = np.nan
+    drop = rng.random(2 * half + 1) * 1e-3
+    if symmetric:
+        drop = (drop + drop[::-1]) / 2
+    saved = tire._BLOCK
+    tire._BLOCK = block
+    try:
+        wheel, mean = rolling_wheel(y, drop), moving_average(y, size)
+    finally:
+        tire._BLOCK = saved
+    np.testing.assert_array_equal(wheel, _ref_rolling_wheel(y, drop))
+    np.testing.assert_array_equal(mean, _ref_moving_average(y, size))
+
+
+def test_envelope_of_a_long_profile_equals_the_whole_array_formulas():
+    """A 100,000-sample profile: three default blocks, bit for bit."""
+    rng = np.random.default_rng(5)
+    y = np.cumsum(rng.normal(size=100_000)) * 1e-4
+    s = np.arange(-4, 5) * 0.025
+    drop = 0.406 - np.sqrt(0.406**2 - s**2)
+    wheel = rolling_wheel(y, drop)
+    np.testing.assert_array_equal(wheel, _ref_rolling_wheel(y, drop))
+    np.testing.assert_array_equal(moving_average(wheel, 5), _ref_moving_average(wheel, 5))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -367,3 +368,174 @@ def test_spikes_invariant_to_offset_and_scale(offset: float, scale: float, seed:
     assert list(base) == [500, 2500]
     moved, _ = quality.find_spikes(scale * y + offset, dx)
     assert list(moved) == list(base)
+
+
+# ----------------------------------------------- the fast checks against the plain formulas
+# The checks were rewritten for speed (one difference pass shared by the flat-line,
+# saw-tooth and spike checks, runs from the mask's changes, block scales from one
+# partition each, the full spike test only on candidates).  Each is compared here, bit
+# for bit, with the straightforward formulation it replaced: the same operations on the
+# same values, only reordered or restricted to where they can matter.
+
+
+def _ref_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    m = np.concatenate(([0], np.asarray(mask, dtype=np.int8), [0]))
+    edges = np.diff(m)
+    starts = np.flatnonzero(edges == 1)
+    return starts, np.flatnonzero(edges == -1) - starts
+
+
+def _ref_robust_scale(values: np.ndarray) -> np.ndarray:
+    """90th percentile of |v - median| / 1.645 from full sorts: the middle value(s), then
+    the two order statistics around 0.9 (n - 1) linearly interpolated."""
+    m = values.shape[-1]
+    v = np.sort(values, axis=-1)
+    med = v[..., m // 2] if m % 2 else 0.5 * (v[..., m // 2 - 1] + v[..., m // 2])
+    dev = np.sort(np.abs(values - np.asarray(med)[..., None]), axis=-1)
+    pos = 0.9 * (m - 1)
+    lo = int(math.floor(pos))
+    hi = min(lo + 1, m - 1)
+    return (dev[..., lo] + (pos - lo) * (dev[..., hi] - dev[..., lo])) / 1.645
+
+
+def _ref_local_scale(d: np.ndarray, window: int) -> np.ndarray:
+    """The local scale as first written: whole-length arrays, nan-functions, full sorts."""
+    n = len(d)
+    finite = d[np.isfinite(d)]
+    nz = np.abs(finite[finite != 0])
+    resolution = float(nz.min()) if nz.size else 0.0
+    whole = float(_ref_robust_scale(finite)) if finite.size else math.nan
+    nb = n // window
+    if nb == 0:
+        body, tail = d[:0], d
+    elif nb * window == n:
+        body, tail = d, d[:0]
+    else:
+        body, tail = d[: (nb - 1) * window], d[(nb - 1) * window:]
+    blocks = body.reshape(-1, window) if body.size else np.empty((0, window))
+    scale = np.empty(n)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        if blocks.shape[0]:
+            if np.isfinite(d).all():
+                q = _ref_robust_scale(blocks)
+            else:
+                med = np.nanmedian(blocks, axis=1, keepdims=True)
+                q = np.nanquantile(np.abs(blocks - med), 0.9, axis=1) / 1.645
+                counts = np.isfinite(blocks).sum(axis=1)
+                q = np.where(counts >= 16, q, whole)
+            scale[: blocks.size] = np.repeat(q, window)
+        if tail.size:
+            ft = tail[np.isfinite(tail)]
+            scale[blocks.size:] = float(_ref_robust_scale(ft)) if ft.size >= 16 else whole
+    scale = np.nan_to_num(scale, nan=whole if math.isfinite(whole) else 0.0)
+    return np.maximum(scale, resolution)
+
+
+def _ref_find_spikes(y: np.ndarray, dx: float) -> tuple[np.ndarray, np.ndarray]:
+    """Every sample tested with the full formula (the documented definition)."""
+    d = np.diff(y)
+    scale = _ref_local_scale(d, max(64, int(round(quality.SPIKE_WINDOW / dx))))
+    a, b = d[:-1], d[1:]
+    with np.errstate(invalid="ignore"):
+        excursion = np.minimum(np.abs(a), np.abs(b))
+        sc = np.maximum(scale[:-1], scale[1:])
+        hit = ((np.sign(a) * np.sign(b) < 0)
+               & (np.abs(a + b) <= quality.SPIKE_RETURN * excursion)
+               & (excursion > quality.SPIKE_K * sc) & (sc > 0))
+    idx = np.flatnonzero(hit) + 1
+    return idx, np.sign(a[idx - 1]) * excursion[idx - 1]
+
+
+def _faulty(n: int, seed: int, quantum: float, nan_runs: int) -> np.ndarray:
+    """A rough profile with spikes, steps, stuck stretches, a saw-tooth and dropouts. [m]"""
+    rng = np.random.default_rng(seed)
+    y = rough(n, 0.025, seed)
+    for i in rng.integers(1, n - 1, max(1, n // 500)):
+        y[i] += rng.choice([-1.0, 1.0]) * rng.uniform(2e-3, 3e-2)  # spikes
+    for i in rng.integers(0, n, 3):
+        y[i:] += rng.uniform(-5e-3, 5e-3)  # steps (faulted joints): not spikes
+    for i in rng.integers(0, max(1, n - 200), 2):
+        y[i:i + int(rng.integers(2, 200))] = y[i]  # stuck sensor
+    i = int(rng.integers(0, max(1, n - 150)))
+    y[i:i + 140] += 1e-3 * (-1.0) ** np.arange(len(y[i:i + 140]))  # saw-tooth
+    if quantum:
+        y = np.round(y / quantum) * quantum  # a profiler's resolution: many zero steps
+    for i in rng.integers(0, n, nan_runs):
+        y[i:i + int(rng.integers(1, 80))] = np.nan
+    return y
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(2, 6000), seed=st.integers(0, 2**32 - 1),
+       density=st.floats(0.0, 1.0))
+def test_runs_equal_the_integer_difference_formula(n: int, seed: int, density: float) -> None:
+    mask = np.random.default_rng(seed).random(n) < density
+    for ours, ref in zip(quality._runs(mask), _ref_runs(mask), strict=True):
+        np.testing.assert_array_equal(ours, ref)
+        assert ours.dtype == ref.dtype
+    empty = quality._runs(np.zeros(0, dtype=bool))
+    assert [len(a) for a in empty] == [0, 0]
+
+
+@settings(max_examples=40, deadline=None)
+@given(rows=st.integers(1, 6), m=st.integers(1, 450), seed=st.integers(0, 2**32 - 1),
+       quantum=st.sampled_from([0.0, 1e-5]))
+def test_robust_scale_equals_the_sorted_order_statistics(rows, m, seed, quantum) -> None:
+    """The partition shortcuts (one selection per statistic, the deviations written over
+    the working copy) give the order statistics of full sorts exactly."""
+    v = np.random.default_rng(seed).standard_t(2.0, size=(rows, m)) * 1e-3
+    if quantum:
+        v = np.round(v / quantum) * quantum  # ties
+    np.testing.assert_array_equal(quality._robust_scale(v), _ref_robust_scale(v))
+    assert quality._robust_scale(v[0]) == float(_ref_robust_scale(v[0]))
+    # and numpy's median and default quantile, to their interpolation's rounding (1e-15)
+    med = np.median(v, axis=-1, keepdims=True)
+    np.testing.assert_allclose(quality._robust_scale(v),
+                               np.quantile(np.abs(v - med), 0.9, axis=-1) / 1.645,
+                               rtol=1e-15, atol=1e-300)
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(3, 30_000), seed=st.integers(0, 2**32 - 1),
+       quantum=st.sampled_from([0.0, 1e-5]), nan_runs=st.sampled_from([0, 0, 3, 40]))
+def test_spikes_and_local_scale_equal_the_plain_formulas(n, seed, quantum, nan_runs) -> None:
+    y = _faulty(n, seed, quantum, nan_runs)
+    dx = 0.025
+    d = np.diff(y)
+    window = max(64, int(round(quality.SPIKE_WINDOW / dx)))
+    np.testing.assert_array_equal(quality._local_scale(d, window), _ref_local_scale(d, window))
+    idx, height = quality.find_spikes(y, dx)
+    ref_idx, ref_height = _ref_find_spikes(y, dx)
+    np.testing.assert_array_equal(idx, ref_idx)
+    np.testing.assert_array_equal(height, ref_height)
+    with np.errstate(invalid="ignore"):
+        sign_rule = (np.sign(d[:-1]) * np.sign(d[1:])) < 0
+    np.testing.assert_array_equal(quality._opposite_signs(d), sign_rule)
+
+
+def test_check_elevations_finds_each_fault_as_the_plain_formulas_do() -> None:
+    """The warnings of a faulty channel are those the plain formulas give: the flat-line
+    and saw-tooth runs of the integer-difference rule, the spikes of every-sample testing."""
+    y = _faulty(200_000, 7, 1e-5, 5)
+    dx = 0.025
+    found = {w.code: w for w in quality.check_elevations(y, dx, channel="c", start=2.0)}
+    assert set(found) == {"flatline", "sawtooth", "spike", "long_dropout"}
+    idx, height = _ref_find_spikes(y, dx)
+    assert found["spike"].count == idx.size > 0
+    assert found["spike"].positions == [2.0 + dx * i for i in idx[:quality.MAX_POSITIONS]]
+    assert found["spike"].details["heights_mm"] == [h * 1e3 for h in
+                                                    height[:quality.MAX_POSITIONS]]
+    d = np.diff(y)
+    with np.errstate(invalid="ignore"):
+        starts, lens = _ref_runs((np.sign(d[:-1]) * np.sign(d[1:])) < 0)
+    assert found["sawtooth"].count == int((lens >= quality.SAWTOOTH_RUN).sum())
+    starts, lens = _ref_runs(d == 0.0)
+    need = max(quality.FLATLINE_MIN_SAMPLES, math.ceil(quality.FLATLINE_LENGTH / dx))
+    assert found["flatline"].count == int((lens >= need).sum())
+    # the magnitude and range use max |y| and max - min of the finite samples
+    big = y * 1e7
+    (mag, rng_) = [w for w in quality.check_elevations(big, dx)
+                   if w.code in ("elevation_magnitude", "elevation_range")]
+    assert mag.details["max_abs_elevation_m"] == float(np.nanmax(np.abs(big)))
+    assert rng_.details["elevation_range_m"] == float(np.ptp(big[np.isfinite(big)]))

@@ -472,3 +472,33 @@ def test_jerk_psi_fast_path_equals_history(monkeypatch, vehicle: str) -> None:
         jerk.jerk_psi(y, dx, skip_time=1e6)
     with pytest.raises(InputError, match="skip_time"):  # no counting back from the end
         jerk.jerk_psi(y, dx, skip_time=-1.0)
+
+
+def _ref_continuous(rates: np.ndarray, dx: float, m: int, start: float):
+    """Window means of the rates by the cumulative sum, as first written (whole-array
+    temporaries, the round-off guard only on finite windows)."""
+    nr = len(rates)
+    bad = ~np.isfinite(rates)
+    csum = np.concatenate(([0.0], np.cumsum(np.where(bad, 0.0, rates))))
+    iri = (csum[m:] - csum[:-m]) * (1000.0 / m)
+    cbad = np.concatenate(([0], np.cumsum(bad)))
+    iri[(cbad[m:] - cbad[:-m]) > 0] = np.nan
+    np.maximum(iri, 0.0, out=iri, where=np.isfinite(iri))
+    return start + (np.arange(nr - m + 1) + 0.5 * m) * dx, iri
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_continuous_from_rates_equals_the_whole_array_formula(seed: int) -> None:
+    """The in-place window centres and round-off guard: the same bits as the formula."""
+    rng = np.random.default_rng(seed)
+    dx = [0.025, 0.05, 0.0762][seed % 3]
+    rates = np.abs(rng.normal(size=int(rng.integers(400, 20_000)))) * 1e-3
+    if seed % 2:
+        rates[rng.integers(0, len(rates), 5)] = np.nan
+    window = 7.62
+    m = int(math.floor(window / dx + 0.5))
+    cont = segments._continuous_from_rates(rates, dx, window, 12.5, "x")
+    distance, iri = _ref_continuous(rates, dx, m, 12.5)
+    np.testing.assert_array_equal(cont.distance, distance)
+    np.testing.assert_array_equal(cont.iri, iri)
+    assert (np.isnan(cont.iri).any()) == bool(seed % 2)
