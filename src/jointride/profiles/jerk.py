@@ -438,7 +438,7 @@ def jerk_psi(
 
     veh = get_vehicle(vehicle)
     s0 = SIGMA_J0 if sigma_j0 is None else float(sigma_j0)
-    y, _ = fill_dropouts(as_elevation(elevation), fill)
+    y, _ = fill_dropouts(elevation, fill)  # checked there (as_elevation)
     if not np.all(np.isfinite(y)):
         n_bad = int(np.count_nonzero(~np.isfinite(y)))
         return JerkPSI(

@@ -723,7 +723,7 @@ def _continuous_and_rates(
     """
     dx = check_spacing(spacing)
     w = _check_length(window, "window", dx)
-    y, _ = fill_dropouts(as_elevation(elevation), fill)
+    y, _ = fill_dropouts(elevation, fill)  # checked there (as_elevation)
     rates = abs_rates(y, dx, vehicle, speed)
     return _continuous_from_rates(rates, dx, w, float(start), channel), rates
 
