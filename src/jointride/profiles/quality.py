@@ -475,10 +475,11 @@ def _robust_scale(values: NDArray) -> Any:
 
     The median and the 90th percentile (numpy's default linear interpolation) are
     taken from partitions of one working copy rather than full sorts: each
-    partition places one order statistic, and its neighbour is the smallest value
-    above it (no second selection).  The absolute deviations are written over the
-    partitioned copy: per row the same values as ``|values - median|`` in another
-    order, so the same order statistics."""
+    partition places one order statistic, and the neighbouring one is the largest
+    value before it (the lower middle value) or the smallest after it (the percentile's
+    upper neighbour), with no second selection.  The absolute deviations are written
+    over the partitioned copy: per row the same values as ``|values - median|`` in
+    another order, so the same order statistics."""
     v = np.array(values, dtype=float)  # the working copy partitioned in place
     m = v.shape[-1]
     v.partition(m // 2, axis=-1)
