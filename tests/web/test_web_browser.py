@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from jointride.cli import main
+from jointride.web import uploads
 
 pytestmark = pytest.mark.browser
 
@@ -272,8 +273,8 @@ def test_profile_page_shows_progress_of_two_files(page, live_server):
     steps = [t for t in seen if t.startswith(("file 1 of 2: ", "file 2 of 2: "))]
     assert steps, seen  # the first poll comes right after the upload: at least one step
     assert all(t.split(":")[1].split("...")[0].strip() in (
-        "waiting for a free worker", "computing IRI", "detecting joints", "preparing plots")
-        for t in steps), steps
+        "waiting for a free worker", *uploads.STAGES.values())  # "finishing" too, when
+        for t in steps), steps  # a file is done before the next poll
     heads = [h for h in page.locator("#report h2").all_inner_texts() if " m, sample" in h]
     assert [h.split(":")[0] for h in heads] == ["north.erd", "south.erd"]
     assert page.locator("#p-profile-1 .main-svg").count() > 0  # the second file's plots
