@@ -7,8 +7,10 @@ Usage::
 
 For each length (two wheel paths at 25 mm, elevations in mm, ISO 8608 class B-like, an
 ERD file as a profiler exports it) the cases below run interleaved, one fresh process
-each, ``--repeat`` rounds; the table gives medians of wall and CPU time (the process and
-its children) and the ratio to the reference program measured in the same rounds:
+each, ``--repeat`` rounds, the order rotating from round to round (on a virtual machine
+the first process after another program's ran up to 0.3 s slower, whichever it was); the
+table gives medians of wall and CPU time (the process and its children) and the ratio to
+the reference program measured in the same rounds:
 
 * ``auto``: this tree's command as a user runs it;
 * ``compiled`` (``--engines``): the same with ``JOINTRIDE_JIT=1`` (numba's kernels and
@@ -110,9 +112,10 @@ def main() -> None:
                     loaded[name] = timed(*case)[2].rsplit("loaded:", 1)[-1].strip()
                 res: dict[str, list[tuple[float, float]]] = {k: [] for k in cases}
                 load0 = os.getloadavg()[0]
-                for _ in range(args.repeat):
-                    for name, case in cases.items():
-                        wall, cpu, _err = timed(*case)
+                order = list(cases)
+                for i in range(args.repeat):  # the order rotates: a run after another one
+                    for name in order[i % len(order):] + order[: i % len(order)]:  # differs
+                        wall, cpu, _err = timed(*cases[name])
                         res[name].append((wall, cpu))
                 load1 = os.getloadavg()[0]
                 size = path.stat().st_size / 1e6
