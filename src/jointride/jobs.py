@@ -313,9 +313,10 @@ class IriJob:
 
     @property
     def preload(self) -> tuple[str, ...]:
-        """Modules worth importing once in a pool's fork server for this job: pandas
-        when it builds tables (:func:`jointride.batch.backends.job_preload`)."""
-        return ("pandas",) if self.tables else ()
+        """Modules worth importing once in a pool's fork server for this job: this module
+        (above :mod:`jointride.batch`, which may not import it), and pandas when it builds
+        tables (:func:`jointride.batch.backends.job_preload`)."""
+        return (__name__, "pandas") if self.tables else (__name__,)
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""
@@ -584,9 +585,10 @@ class FaultsJob:
 
     @property
     def preload(self) -> tuple[str, ...]:
-        """Modules worth importing once in a pool's fork server for this job: pandas
-        when it builds tables (:func:`jointride.batch.backends.job_preload`)."""
-        return ("pandas",) if self.tables else ()
+        """Modules worth importing once in a pool's fork server for this job: this module
+        (above :mod:`jointride.batch`, which may not import it), and pandas when it builds
+        tables (:func:`jointride.batch.backends.job_preload`)."""
+        return (__name__, "pandas") if self.tables else (__name__,)
 
     def __call__(self, path: str) -> Any:
         """Process one file; returns a :class:`jointride.batch.FileOutput`."""

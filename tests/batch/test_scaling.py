@@ -246,11 +246,11 @@ def test_jobs_name_the_modules_their_workers_need() -> None:
          "continuous_window": 7.62, "threshold": None, "with_psi": True, "psi_speed": 22.2}
     text_only = record_job("iri", p)
     with_tables = record_job("iri", p, tables=True)
-    assert job_preload(text_only) == ()
-    assert job_preload(with_tables) == ("pandas",)
+    assert job_preload(text_only) == ("jointride.jobs",)
+    assert job_preload(with_tables) == ("jointride.jobs", "pandas")
     sink_job = batch.WritingParquet(with_tables, None, keep_tables=False)  # type: ignore[arg-type]
     assert job_preload(_Compiled(sink_job)) == ("jointride.batch._preload_jit", "pandas",
-                                                "pyarrow.parquet", "pandas")
+                                                "pyarrow.parquet", "jointride.jobs", "pandas")
     assert job_preload(len) == ()
 
     class Odd:
