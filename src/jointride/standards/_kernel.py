@@ -269,27 +269,29 @@ def _output_operators(phi_bytes: bytes, b_bytes: bytes, c_bytes: bytes, m: int, 
         pw[t + 1] = _dot(phi, pw[t])
     g = np.einsum("tij,jk->tik", pw[:L], b)  # PHI^t B, t = 0 .. L-1       (L, 4, m)
     h = np.einsum("i,tik->tk", c, g)  # Markov parameters C PHI^t B          (L, m)
-    # one product per block gives both the zero-state outputs y_t = sum_{j<=t} h[t-j] u_j
-    # (columns 0 .. L-1) and the zero-state end state x_L = sum_j PHI^(L-1-j) B u_j (L .. L+3)
-    tg = np.zeros((L, m, L + 4))
+    # a block's zero-state outputs y_t = sum_{j<=t} h[t-j] u_j (toe) and its zero-state end
+    # state x_L = sum_j PHI^(L-1-j) B u_j (ends), each one product per block
+    toe = np.zeros((L, m, L))
+    ends = np.zeros((L, m, 4))
     for j in range(L):
-        tg[j, :, j:L] = h[: L - j].T
-        tg[j, :, L:] = g[L - 1 - j].T
-    tg = np.asfortranarray(tg.reshape(L * m, L + 4))  # column-major: the faster GEMM
+        toe[j, :, j:] = h[: L - j].T
+        ends[j] = g[L - 1 - j].T
+    toe = np.asfortranarray(toe.reshape(L * m, L))  # column-major: the faster GEMM
+    ends = np.asfortranarray(ends.reshape(L * m, 4))
     free = np.einsum("i,tij->jt", c, pw[1:])  # free output C PHI^(t+1) x_start  (4, L)
     phi_l = pw[L].copy()
-    for arr in (tg, free, phi_l):
+    for arr in (toe, ends, free, phi_l):
         arr.setflags(write=False)
-    return phi_l, tg, free
+    return phi_l, toe, ends, free
 
 
 def _linear_output(phi, b, c, u, x0, L: int = BLOCK):
     """Outputs ``C x_1 .. C x_n`` of ``x_(i+1) = PHI x_i + B u_i`` from ``x_0``, exactly. [output]
 
     The same recursion as :func:`_linear_states`, evaluated for one output row ``C``
-    only: per block of ``L`` steps, one matrix product with ``[T | G]`` gives the
-    zero-state outputs (``T``: lower-triangular Toeplitz of the Markov parameters
-    ``C PHI^j B``) and the zero-state end state (``G``: ``PHI^(L-1-j) B``); the block
+    only: per block of ``L`` steps, one matrix product with ``T`` (the lower-triangular
+    Toeplitz matrix of the Markov parameters ``C PHI^j B``) gives the zero-state outputs
+    and one with ``G`` (rows ``PHI^(L-1-j) B``) the zero-state end state; the block
     start states follow ``x_(b+1)L = PHI^L x_bL + x_L`` (:func:`_linear_states`, with
     ``B = I``), and their free response ``C PHI^(t+1) x_bL`` is added by one more product.
     ``L + 8`` multiply-adds a step instead of the ``4 L + 16`` of all four states; the
@@ -319,7 +321,7 @@ def _linear_output(phi, b, c, u, x0, L: int = BLOCK):
     n, m = u.shape
     if n == 0:
         return np.empty(0)
-    phi_l, tg, free = _output_operators(
+    phi_l, toe, ends_op, free = _output_operators(
         np.ascontiguousarray(phi, dtype=np.float64).tobytes(),
         np.ascontiguousarray(b, dtype=np.float64).tobytes(),
         np.ascontiguousarray(c, dtype=np.float64).tobytes(),
@@ -331,7 +333,6 @@ def _linear_output(phi, b, c, u, x0, L: int = BLOCK):
     # the complete blocks are a view of u; only the last, partial one is padded
     u = np.ascontiguousarray(u)
     head = u[: full * L].reshape(full, L * m)
-    toe, ends_op = tg[:, :L], tg[:, L:]
     out = np.empty((nb, L))  # zero-state outputs, then the outputs
     ends = np.empty((nb, 4))  # zero-state end state of each block
     if full:
